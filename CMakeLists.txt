@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.16)
+project(hexplan VERSION 0.1 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(HEXPLAN_TESTS "Build the GoogleTest suites" ON)
+option(HEXPLAN_BENCH "Build the Google Benchmark microbenchmarks (tests/bench)" OFF)
+option(HEXPLAN_WERROR "Treat warnings as errors" OFF)
+option(HEXPLAN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+
+# Warnings for the project's own code (not for third-party headers).
+add_library(hexplan_warnings INTERFACE)
+target_compile_options(hexplan_warnings INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor)
+if(HEXPLAN_WERROR)
+  target_compile_options(hexplan_warnings INTERFACE -Werror)
+endif()
+if(HEXPLAN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Where the binary finds assets/, maps/ and web/ when run from the build tree.
+set(HEXPLAN_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_subdirectory(planner)
+add_subdirectory(server)
+
+if(HEXPLAN_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HEXPLAN_BENCH)
+  add_subdirectory(tests/bench)
+endif()

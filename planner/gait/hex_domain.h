@@ -1,0 +1,34 @@
+#pragma once
+// The hexapod as a search domain (the Domain of search/search_run.h) over the shared
+// transition model, with a choice of rollout policy.
+#include "gait/transition.h"
+
+namespace hexplan {
+
+enum class RolloutPolicy { Random, Expert };
+
+class HexDomain {
+public:
+  using State = HexState;
+
+  HexDomain(const TransitionModel& model, RolloutPolicy policy) : model_(model), policy_(policy) {}
+
+  void successors(const State& x, std::vector<State>& out) const { model_.successors(x, out); }
+  bool rollout_step(const State& x, Rng& rng, State& next) const {
+    return policy_ == RolloutPolicy::Expert ? model_.expert_step(x, next) : model_.random_step(x, rng, next);
+  }
+  double advance(const State& x) const { return x.advance; }
+  double step(const State& x) const { return x.step; }
+  double margin(const State& x) const { return x.margin; }
+  bool at_goal(const State& x) const { return model_.at_goal(x); }
+  Vec2 position(const State& x) const { return x.body; }
+  int action_code(const State& x) const { return x.support; }
+
+  const TransitionModel& model() const { return model_; }
+
+private:
+  const TransitionModel& model_;
+  RolloutPolicy policy_;
+};
+
+}  // namespace hexplan

@@ -1,0 +1,377 @@
+#include "gait/transition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace hexplan {
+
+namespace {
+// The exhaustive foothold search covers at most this many combinations (MODEL.md §7).
+constexpr long kExhaustiveCombinations = 64;
+}  // namespace
+
+TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params,
+                                 LegMask broken)
+    : robot_(robot), terrain_(terrain), params_(params), broken_(broken) {
+  const MapSpec& map = terrain.spec();
+  yaw_ = map.start_yaw;
+  start_ = map.start;
+  goal_ = map.goal;
+  const Vec2 d = goal_ - start_;
+  goal_distance_ = d.norm();
+  start_dir_ = goal_distance_ > 0 ? Vec2(d / goal_distance_) : Vec2(std::cos(yaw_), std::sin(yaw_));
+  for (int i = 0; i < kLegs; ++i) {
+    sector_[i] = robot.workspace(i, Vec2::Zero(), yaw_);
+    nominal_offset_[i] = robot.nominal_foothold(i, Vec2::Zero(), yaw_);
+  }
+}
+
+HexState TransitionModel::start_state() const {
+  HexState x;
+  x.body = start_;
+  for (int i = 0; i < kLegs; ++i)
+    x.foot[i] = has_leg(broken_, i) ? kNoFoothold : terrain_.start_pad()[i];
+  x.margin = support_margin(x, x.contact(), x.body);
+  return x;
+}
+
+Vec2 TransitionModel::motion_direction(const Vec2& body) const {
+  const Vec2 d = goal_ - body;
+  const double n = d.norm();
+  return n > 1e-12 ? Vec2(d / n) : start_dir_;
+}
+
+Vec2 TransitionModel::foot_position(const HexState& x, int leg) const {
+  return x.foot[leg] == kNoFoothold ? Vec2(x.body + nominal_offset_[leg]) : terrain_.foothold(x.foot[leg]);
+}
+
+double TransitionModel::kinematic_margin(const HexState& x, int leg) const {
+  if (x.foot[leg] == kNoFoothold) return 0.0;
+  return workspace(leg, x.body).exit_distance(terrain_.foothold(x.foot[leg]), -motion_direction(x.body));
+}
+
+void TransitionModel::kinematic_margins(const HexState& x, std::array<double, kLegs>& km) const {
+  const Vec2 back = -motion_direction(x.body);
+  for (int i = 0; i < kLegs; ++i)
+    km[i] = x.foot[i] == kNoFoothold ? 0.0 : workspace(i, x.body).exit_distance(terrain_.foothold(x.foot[i]), back);
+}
+
+double TransitionModel::support_margin(const HexState& x, LegMask legs, const Vec2& at) const {
+  std::array<Vec2, kLegs> pts;
+  int n = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(legs, i) && x.foot[i] != kNoFoothold) pts[n++] = terrain_.foothold(x.foot[i]);
+  return stability_margin(convex_hull(pts.data(), n), at);
+}
+
+void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOption>& out,
+                                        bool loop_rule) const {
+  out.clear();
+  const LegMask ground = x.contact();
+  std::array<double, kLegs> km;
+  kinematic_margins(x, km);
+  const Vec2 md = motion_direction(x.body);
+  std::array<Vec2, kLegs> pts;
+  for (LegMask s : support_state_table()) {
+    if (s & ~ground) continue;  // every support leg must stand on the ground now
+    int n = 0;
+    double ms = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(s, i)) {
+        pts[n++] = terrain_.foothold(x.foot[i]);
+        ms = std::min(ms, km[i]);
+      }
+    const ConvexPolygon hull = convex_hull(pts.data(), n);
+    const double sm = stability_margin(hull, x.body);
+    if (!(sm >= params_.bm_min)) continue;
+    ms = std::max(0.0, std::min(ms, advance_amount(hull, x.body, md, params_.bm_min)));
+    if (loop_rule && s == x.support && ms < params_.progress_eps) continue;
+    out.push_back({s, ms, sm});
+  }
+}
+
+int TransitionModel::step_options(double max_step, std::array<double, 3>& steps) {
+  if (max_step <= 0) {
+    steps[0] = 0;
+    return 1;
+  }
+  steps[0] = max_step / 3;
+  steps[1] = 2 * max_step / 3;
+  steps[2] = max_step;
+  return 3;
+}
+
+bool TransitionModel::land(const HexState& x, const SupportOption& opt, double step, int count,
+                           std::vector<HexState>& out, bool fault_tolerant) const {
+  const LegMask s = opt.support;
+  HexState next;
+  next.body = x.body + step * motion_direction(x.body);
+  next.support = s;
+  next.step = step;
+  next.advance = (next.body - start_).dot(start_dir_);
+  const Vec2 back = -motion_direction(next.body);
+
+  // Candidate footholds of each swing leg, best kinematic margin first.
+  std::array<int, kLegs> swing{};
+  int n_swing = 0;
+  long product = 1;
+  for (int i = 0; i < kLegs; ++i) {
+    if (has_leg(s, i)) {
+      next.foot[i] = x.foot[i];
+      continue;
+    }
+    next.foot[i] = kNoFoothold;
+    if (has_leg(broken_, i)) continue;  // broken legs are held up for the whole run
+    const AnnularSector ws = workspace(i, next.body);
+    scratch_ids_.clear();
+    terrain_.query(ws, scratch_ids_);
+    auto& cand = scratch_candidates_[i];
+    cand.clear();
+    const Vec2 nominal = next.body + nominal_offset_[i];
+    for (FootholdId id : scratch_ids_) {
+      bool occupied = false;  // a support foot already stands there
+      for (int j = 0; j < kLegs; ++j) occupied = occupied || (has_leg(s, j) && x.foot[j] == id);
+      if (occupied) continue;
+      const Vec2& p = terrain_.foothold(id);
+      cand.push_back({id, ws.exit_distance(p, back), (p - nominal).norm()});
+    }
+    if (cand.empty()) {
+      if (!fault_tolerant) return false;
+      continue;  // environmental fault leg: held up, floats at its nominal position
+    }
+    std::sort(cand.begin(), cand.end(), [&](const Candidate& a, const Candidate& b) {
+      if (a.km != b.km) return a.km > b.km;
+      if (a.nominal != b.nominal) return a.nominal < b.nominal;
+      const Vec2 &pa = terrain_.foothold(a.id), &pb = terrain_.foothold(b.id);
+      return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
+    });
+    swing[n_swing++] = i;
+    product = std::min(product * static_cast<long>(cand.size()), kExhaustiveCombinations + 1);
+  }
+  std::array<int, kLegs> size{};
+  for (int k = 0; k < n_swing; ++k) {
+    const int n = static_cast<int>(scratch_candidates_[swing[k]].size());
+    size[k] = product > kExhaustiveCombinations ? std::min(n, params_.foothold_top_k) : n;
+  }
+
+  // Exhaustive search over the (kept) combinations; the best `count` distinct ones win.
+  // Ties keep the earlier combination in candidate order (higher KM for lower legs).
+  struct Scored {
+    double score;
+    HexState state;
+  };
+  std::array<Scored, 8> best;
+  int n_best = 0;
+  count = std::clamp(count, 1, 8);
+  std::array<int, kLegs> pick{};
+  std::array<Vec2, kLegs> pts;
+  int n_fixed = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(s, i)) pts[n_fixed++] = terrain_.foothold(x.foot[i]);
+  while (true) {
+    bool distinct = true;
+    double km_sum = 0;
+    int n = n_fixed;
+    HexState cand_state = next;
+    for (int k = 0; k < n_swing && distinct; ++k) {
+      const Candidate& c = scratch_candidates_[swing[k]][pick[k]];
+      for (int j = 0; j < k; ++j) distinct = distinct && scratch_candidates_[swing[j]][pick[j]].id != c.id;
+      km_sum += c.km;
+      pts[n++] = terrain_.foothold(c.id);
+      cand_state.foot[swing[k]] = c.id;
+    }
+    if (distinct) {
+      const double sm = stability_margin(convex_hull(pts.data(), n), next.body);
+      const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
+      const double score = params_.w_km * mean_km + params_.w_sm * sm;
+      cand_state.margin = sm;
+      // Insert into the sorted top list (strictly better moves ahead).
+      int pos = n_best;
+      while (pos > 0 && score > best[pos - 1].score) --pos;
+      if (pos < count) {
+        for (int j = std::min(n_best, count - 1); j > pos; --j) best[j] = best[j - 1];
+        best[pos] = {score, cand_state};
+        n_best = std::min(n_best + 1, count);
+      }
+    }
+    int k = 0;  // next combination (mixed radix, last swing leg fastest... first leg slowest)
+    for (k = n_swing - 1; k >= 0; --k) {
+      if (++pick[k] < size[k]) break;
+      pick[k] = 0;
+    }
+    if (k < 0) break;
+  }
+  if (n_best == 0) return false;  // swing legs compete for the same single footholds
+  for (int j = 0; j < n_best; ++j) out.push_back(best[j].state);
+  return true;
+}
+
+bool TransitionModel::is_null(const HexState& from, const HexState& to) const {
+  const double eps = params_.progress_eps;
+  if ((to.body - from.body).norm() >= eps) return false;
+  for (int i = 0; i < kLegs; ++i) {
+    if ((from.foot[i] == kNoFoothold) != (to.foot[i] == kNoFoothold)) return false;
+    if ((foot_position(to, i) - foot_position(from, i)).norm() >= eps) return false;
+  }
+  return true;
+}
+
+void TransitionModel::successors(const HexState& x, std::vector<HexState>& out) const {
+  out.clear();
+  std::vector<SupportOption> options;
+  feasible_supports(x, options);
+  std::array<double, 3> steps;
+  std::vector<HexState> landed;
+  for (const SupportOption& opt : options) {
+    const int n = step_options(opt.max_step, steps);
+    for (int k = 0; k < n; ++k) {
+      landed.clear();
+      if (!land(x, opt, steps[k], params_.footholds_per_action, landed)) continue;
+      for (const HexState& y : landed)
+        if (!is_null(x, y)) out.push_back(y);
+    }
+  }
+}
+
+bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
+  auto& options = scratch_options_;
+  feasible_supports(x, options);
+  auto& landed = scratch_states_;
+  auto try_option = [&](const SupportOption& opt) {
+    landed.clear();
+    if (!land(x, opt, opt.max_step, 1, landed) || is_null(x, landed[0])) return false;
+    next = landed[0];
+    return true;
+  };
+  // Rule 1: the best of the support states that move the body (0.7 MS + 0.3 SM).
+  std::array<int, kSupportStateCount> order;
+  int n = 0;
+  for (int k = 0; k < static_cast<int>(options.size()); ++k)
+    if (options[k].max_step >= params_.progress_eps) order[n++] = k;
+  auto f = [&](int k) { return params_.w_step * options[k].max_step + params_.w_margin * options[k].cog_margin; };
+  std::stable_sort(order.begin(), order.begin() + n, [&](int a, int b) { return f(a) > f(b); });
+  for (int j = 0; j < n; ++j)
+    if (try_option(options[order[j]])) return true;
+  // Rule 2: every support state is blocked; lift the down leg of least KM (ties: lower
+  // leg number), with the support state of largest SM among those that swing it.
+  std::array<double, kLegs> km;
+  kinematic_margins(x, km);
+  std::array<int, kLegs> legs;
+  int n_legs = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (x.foot[i] != kNoFoothold) legs[n_legs++] = i;
+  std::stable_sort(legs.begin(), legs.begin() + n_legs, [&](int a, int b) { return km[a] < km[b]; });
+  for (int j = 0; j < n_legs; ++j) {
+    n = 0;
+    for (int k = 0; k < static_cast<int>(options.size()); ++k)
+      if (!has_leg(options[k].support, legs[j])) order[n++] = k;
+    std::stable_sort(order.begin(), order.begin() + n,
+                     [&](int a, int b) { return options[a].cog_margin > options[b].cog_margin; });
+    for (int k = 0; k < n; ++k)
+      if (try_option(options[order[k]])) return true;
+  }
+  return false;
+}
+
+bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) const {
+  auto& options = scratch_options_;
+  feasible_supports(x, options);
+  // Slots (option, step, combination): rejection keeps the draw uniform over the valid
+  // actions without building the whole action space.
+  const int per = params_.footholds_per_action;
+  std::vector<std::uint32_t>& slots = slot_buffer_;
+  slots.clear();
+  std::array<double, 3> steps;
+  for (std::uint32_t k = 0; k < options.size(); ++k) {
+    const int n = step_options(options[k].max_step, steps);
+    for (int j = 0; j < n; ++j)
+      for (int c = 0; c < per; ++c) slots.push_back(k << 8 | static_cast<std::uint32_t>(j) << 4 | static_cast<std::uint32_t>(c));
+  }
+  auto& landed = scratch_states_;
+  while (!slots.empty()) {
+    const std::uint32_t pick = rng.below(static_cast<std::uint32_t>(slots.size()));
+    const std::uint32_t slot = slots[pick];
+    const SupportOption& opt = options[slot >> 8];
+    step_options(opt.max_step, steps);
+    const std::size_t combo = slot & 0xF;
+    landed.clear();
+    if (land(x, opt, steps[(slot >> 4) & 0xF], per, landed) && combo < landed.size() &&
+        !is_null(x, landed[combo])) {
+      next = landed[combo];
+      return true;
+    }
+    slots[pick] = slots.back();
+    slots.pop_back();
+  }
+  return false;
+}
+
+std::string TransitionModel::scheduled_step(const HexState& x, LegMask support, HexState& next) const {
+  const LegMask ground = x.contact();
+  if (support & ~ground)
+    return "support leg " + leg_list(support & ~ground) + " is not on the ground";
+  std::array<Vec2, kLegs> pts;
+  int n = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(support, i)) pts[n++] = terrain_.foothold(x.foot[i]);
+  const ConvexPolygon hull = convex_hull(pts.data(), n);
+  SupportOption opt;
+  opt.support = support;
+  opt.cog_margin = stability_margin(hull, x.body);
+  if (!(opt.cog_margin >= params_.bm_min)) {
+    std::ostringstream msg;
+    msg << "support state " << support_state_string(support) << " leaves the COG a stability margin of "
+        << opt.cog_margin << " m < BM_min " << params_.bm_min << " m";
+    return msg.str();
+  }
+  std::array<double, kLegs> km;
+  kinematic_margins(x, km);
+  double ms = advance_amount(hull, x.body, motion_direction(x.body), params_.bm_min);
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(support, i)) ms = std::min(ms, km[i]);
+  opt.max_step = std::max(0.0, ms);
+  auto& landed = scratch_states_;
+  landed.clear();
+  if (!land(x, opt, opt.max_step, 1, landed, /*fault_tolerant=*/false)) {
+    LegMask without = 0;  // name the legs that found no foothold
+    const Vec2 body = x.body + opt.max_step * motion_direction(x.body);
+    for (int i = 0; i < kLegs; ++i) {
+      if (has_leg(support, i)) continue;
+      scratch_ids_.clear();
+      terrain_.query(workspace(i, body), scratch_ids_);
+      bool free = false;
+      for (FootholdId id : scratch_ids_) {
+        bool occupied = false;
+        for (int j = 0; j < kLegs; ++j) occupied = occupied || (has_leg(support, j) && x.foot[j] == id);
+        free = free || !occupied;
+      }
+      if (!free) without |= leg_bit(i);
+    }
+    if (without) return "swing leg " + leg_list(without) + " has no foothold in its workspace";
+    return "the swing legs compete for the same footholds";
+  }
+  next = landed[0];
+  return {};
+}
+
+std::string TransitionModel::infeasibility_reason(const HexState& x) const {
+  const LegMask ground = x.contact();
+  std::ostringstream msg;
+  if (leg_count(ground) < 3) {
+    msg << "only " << leg_count(ground) << " legs are on the ground (" << leg_list(ground)
+        << "); at least three are needed to stand";
+    return msg.str();
+  }
+  double best = -std::numeric_limits<double>::infinity();
+  for (LegMask s : support_state_table())
+    if (!(s & ~ground)) best = std::max(best, support_margin(x, s, x.body));
+  msg.precision(3);
+  msg << std::fixed << "no support state is feasible: the best leaves the COG a stability margin of "
+      << best << " m < BM_min " << params_.bm_min << " m";
+  if (broken_) msg << " (broken: " << leg_list(broken_) << ")";
+  return msg.str();
+}
+
+}  // namespace hexplan

@@ -1,0 +1,129 @@
+#pragma once
+// The transition model Φ_k -> Φ_k+1 of MODEL.md §6, shared by every planner: feasible
+// support states with their maximum step length MS_s, foothold choice, environmental
+// fault legs, null actions, and the three one-step policies built on them (the free
+// fault-tolerant gait, uniform random over the action space, and a scheduled support state
+// for the periodic gaits).
+#include "core/params.h"
+#include "core/random.h"
+#include "gait/support_state.h"
+#include "robot/robot.h"
+#include "terrain/terrain.h"
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace hexplan {
+
+// A robot state Φ. Feet on the ground stand on terrain footholds (by id); a leg held up
+// (broken, or an environmental fault leg) has kNoFoothold and a virtual foothold at its
+// nominal position, moving with the body. Yaw is constant during a run (planar model).
+struct HexState {
+  Vec2 body = Vec2::Zero();                    // body centre = COG, world frame, m
+  std::array<FootholdId, kLegs> foot{};        // foothold per leg, or kNoFoothold
+  LegMask support = 0;  // support state of the transition that reached this state (0: start)
+  double step = 0;      // m, body displacement of that transition
+  double advance = 0;   // m, progress along the start-to-goal direction
+  double margin = 0;    // m, SM of the COG over the feet on the ground
+
+  LegMask contact() const {
+    LegMask m = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (foot[i] != kNoFoothold) m |= leg_bit(i);
+    return m;
+  }
+  bool operator==(const HexState& o) const {
+    return body == o.body && foot == o.foot && support == o.support && step == o.step;
+  }
+};
+
+// A feasible support state s at a state, with MS_s (eq. 4) and SM_s (the COG's margin in
+// the support polygon of s before the move).
+struct SupportOption {
+  LegMask support = 0;
+  double max_step = 0;    // MS_s, m, >= 0
+  double cog_margin = 0;  // SM_s, m, >= BM_min
+};
+
+class TransitionModel {
+public:
+  TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, LegMask broken);
+
+  const Robot& robot() const { return robot_; }
+  const Terrain& terrain() const { return terrain_; }
+  const Params& params() const { return params_; }
+  LegMask broken() const { return broken_; }
+  double yaw() const { return yaw_; }
+
+  HexState start_state() const;
+  double goal_distance() const { return goal_distance_; }
+  bool at_goal(const HexState& x) const { return x.advance >= goal_distance_ - 1e-9; }
+  // MD: unit vector from the body centre to the goal.
+  Vec2 motion_direction(const Vec2& body) const;
+  // World position of a foot: its foothold, or its virtual (nominal) foothold when up.
+  Vec2 foot_position(const HexState& x, int leg) const;
+  AnnularSector workspace(int leg, const Vec2& body) const { return sector_[leg].translated(body); }
+  // KM of a foot on the ground: how far the body can move along MD before it leaves its
+  // workspace (0 for a leg that is up).
+  double kinematic_margin(const HexState& x, int leg) const;
+
+  // Feasible support states (§6.1) in Table I order. `loop_rule` drops the support state
+  // that reached x unless it moves the body by >= progress_eps.
+  void feasible_supports(const HexState& x, std::vector<SupportOption>& out, bool loop_rule = true) const;
+  // The step lengths of the MCTS action space for MS: {MS/3, 2MS/3, MS}, or {0} when MS = 0.
+  static int step_options(double max_step, std::array<double, 3>& steps);
+
+  // Successor states for (s, l): the best `count` distinct foothold combinations, best
+  // first, appended to `out`. With fault_tolerant, a swing leg whose sector holds no free
+  // foothold is held up; without, such a leg makes the transition impossible. Returns
+  // false (appending nothing) when the transition is impossible.
+  bool land(const HexState& x, const SupportOption& s, double step, int count,
+            std::vector<HexState>& out, bool fault_tolerant = true) const;
+  // A null action moves the body < progress_eps, moves no foot by >= progress_eps and
+  // changes no contact (§6.5).
+  bool is_null(const HexState& from, const HexState& to) const;
+
+  // The MCTS action space (§7): every feasible s, l in step_options(MS_s), the chosen
+  // foothold combinations, null actions removed; deterministic order.
+  void successors(const HexState& x, std::vector<HexState>& out) const;
+  // One step of the free fault-tolerant gait (the expert). False when no non-null
+  // feasible action exists.
+  bool expert_step(const HexState& x, HexState& next) const;
+  // One step chosen uniformly at random from the action space, without building it.
+  bool random_step(const HexState& x, Rng& rng, HexState& next) const;
+
+  // One step of a periodic gait with the given support state: l = MS_s, the expert's
+  // foothold rule, no fault tolerance. Empty string on success, else why it is impossible.
+  std::string scheduled_step(const HexState& x, LegMask support, HexState& next) const;
+
+  // Why no support state is feasible at x (for the stuck reason at the start).
+  std::string infeasibility_reason(const HexState& x) const;
+
+private:
+  struct Candidate {
+    FootholdId id;
+    double km;       // kinematic margin after landing, m
+    double nominal;  // distance to the nominal foothold, m (tie-break)
+  };
+  void kinematic_margins(const HexState& x, std::array<double, kLegs>& km) const;
+  double support_margin(const HexState& x, LegMask legs, const Vec2& at) const;
+
+  const Robot& robot_;
+  const Terrain& terrain_;
+  Params params_;
+  LegMask broken_;
+  double yaw_;
+  Vec2 start_, goal_, start_dir_;
+  double goal_distance_;
+  std::array<AnnularSector, kLegs> sector_;  // workspaces at body = origin
+  std::array<Vec2, kLegs> nominal_offset_;   // nominal footholds relative to the body
+  // Scratch buffers for the hot path (the model is used by one thread at a time).
+  mutable std::vector<SupportOption> scratch_options_;
+  mutable std::vector<HexState> scratch_states_;
+  mutable std::array<std::vector<Candidate>, kLegs> scratch_candidates_;
+  mutable std::vector<FootholdId> scratch_ids_;
+  mutable std::vector<std::uint32_t> slot_buffer_;
+};
+
+}  // namespace hexplan

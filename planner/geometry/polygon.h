@@ -1,0 +1,59 @@
+#pragma once
+// Convex support polygons and the stability quantities of MODEL.md §5.
+// Units: metres. Polygons are convex, counter-clockwise, without repeated or collinear
+// vertices. A support polygon has at most six vertices (one per leg); the fixed capacity
+// keeps the hot path free of allocation.
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <limits>
+
+namespace hexplan {
+
+using Vec2 = Eigen::Vector2d;
+
+inline double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+class ConvexPolygon {
+public:
+  static constexpr int kCapacity = 12;
+
+  int size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  const Vec2& operator[](int i) const { return v_[i]; }
+  const Vec2* begin() const { return v_.data(); }
+  const Vec2* end() const { return v_.data() + n_; }
+  void push_back(const Vec2& p) { v_[n_++] = p; }
+  void clear() { n_ = 0; }
+  // A polygon with fewer than three vertices (or zero area) bounds no region.
+  bool degenerate() const;
+
+private:
+  std::array<Vec2, kCapacity> v_;
+  int n_ = 0;
+};
+
+// Convex hull (Andrew's monotone chain), counter-clockwise, collinear points dropped.
+// n <= ConvexPolygon::kCapacity.
+ConvexPolygon convex_hull(const Vec2* points, int n);
+
+// Signed area (eq. 3; positive for counter-clockwise) and centroid (eqs. 1-2).
+double polygon_area(const ConvexPolygon& poly);
+Vec2 polygon_centroid(const ConvexPolygon& poly);
+
+// Stability margin SM of p: the signed distance to the nearest edge of the polygon,
+// positive inside. For a degenerate polygon (a point or a segment) it is minus the
+// distance from p to it, so it never exceeds zero.
+double stability_margin(const ConvexPolygon& poly, const Vec2& p);
+
+// Advance amount AA: the largest t >= 0 such that p + t * dir keeps a stability margin of
+// at least `margin` (i.e. stays in the reduced polygon). dir is a unit vector. Returns 0
+// when p is already outside the reduced polygon, +infinity when nothing bounds the motion.
+double advance_amount(const ConvexPolygon& poly, const Vec2& p, const Vec2& dir, double margin);
+
+// The reduced support polygon: the inward offset of a convex polygon by d >= 0, i.e. the
+// points whose stability margin is >= d. Empty when the offset polygon vanishes.
+ConvexPolygon inward_offset(const ConvexPolygon& poly, double d);
+
+}  // namespace hexplan

@@ -1,0 +1,40 @@
+#pragma once
+// The simplified single-leg workspace (MODEL.md §2): an annular sector in the ground plane.
+#include "geometry/polygon.h"
+
+namespace hexplan {
+
+// Points q with r_min <= |q - apex| <= r_max whose bearing from the apex lies within
+// +-half_angle of `heading`. half_angle must be in (0, pi/2] so that the angular part is
+// the intersection of two half-planes. Metres and radians, world frame.
+struct AnnularSector {
+  AnnularSector() = default;
+  AnnularSector(const Vec2& apex_, double heading_, double r_min_, double r_max_, double half_angle_);
+
+  Vec2 apex = Vec2::Zero();
+  double heading = 0;     // rad, bearing of the sector's axis
+  double r_min = 0;       // m
+  double r_max = 0;       // m
+  double half_angle = 0;  // rad
+  Vec2 ray_lo = Vec2::UnitX(), ray_hi = Vec2::UnitX();  // unit bounding rays (derived)
+
+  // The same sector with its apex moved by d (the body translated by d).
+  AnnularSector translated(const Vec2& d) const {
+    AnnularSector s = *this;
+    s.apex += d;
+    return s;
+  }
+
+  // True when p lies in the sector, boundaries included (with tolerance tol, metres).
+  bool contains(const Vec2& p, double tol = 1e-9) const;
+
+  // How far p can move along the unit vector dir, starting now, before it leaves the
+  // sector: the kinematic margin when dir is minus the body's motion direction. 0 when p
+  // is not in the sector (within tol).
+  double exit_distance(const Vec2& p, const Vec2& dir, double tol = 1e-9) const;
+
+  // Axis-aligned bounds of the sector: {min, max}.
+  std::array<Vec2, 2> bounds() const;
+};
+
+}  // namespace hexplan

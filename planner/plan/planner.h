@@ -1,0 +1,75 @@
+#pragma once
+// One planning run of any method, advanced one iteration at a time: an MCTS iteration for
+// the search methods, one transition for the gaits. The command line runs it to the end;
+// the server steps, pauses and cancels it through exactly the same calls.
+#include "plan/plan.h"
+#include "search/events.h"
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+
+namespace hexplan {
+
+struct PlanRequest {
+  MapSpec map;
+  RobotGeometry robot;
+  Params params;
+  Method method = Method::FreeGait;
+  std::uint64_t seed = 1;
+  LegMask broken = 0;
+};
+
+struct RunProgress {
+  std::uint64_t iterations = 0;
+  std::uint64_t nodes = 0;       // nodes created so far
+  std::uint64_t tree_size = 0;   // nodes in the current tree arena
+  int steps = 0;                 // committed transitions
+  double advance = 0;            // m, of the last committed state
+  double frontier = 0;           // m, farthest advance known to the search
+};
+
+class PlanRun {
+public:
+  // Throws std::invalid_argument on an impossible request (bad leg set, map too large).
+  explicit PlanRun(PlanRequest request, EventSink* sink = nullptr);
+  ~PlanRun();
+  PlanRun(const PlanRun&) = delete;
+  PlanRun& operator=(const PlanRun&) = delete;
+
+  // One iteration; false once the run has finished.
+  bool iterate();
+  void run_to_end() {
+    while (iterate()) {
+    }
+  }
+  bool finished() const;
+  // Ends the run with status cancelled at the next iteration boundary (any thread).
+  void cancel() { cancel_requested_ = true; }
+
+  // The plan so far (all committed states) with the result; complete once finished.
+  Plan plan() const;
+  RunProgress progress() const;
+  const PlanRequest& request() const { return request_; }
+  const Robot& robot() const;
+  const Terrain& terrain() const;
+  const TransitionModel& model() const;
+  // The committed state sequence (start first).
+  const std::vector<HexState>& committed() const;
+  // The search tree (empty for the gaits).
+  std::vector<TreeNodeRecord> tree_records() const;
+  StateRecord record(const HexState& s) const;
+  // The state of a tree node (search methods), for "click a node to see its state".
+  std::optional<HexState> node_state(std::uint32_t node) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  PlanRequest request_;
+  std::atomic<bool> cancel_requested_{false};
+};
+
+// Plans to the end and returns the plan (the `hexplan plan` path).
+Plan make_plan(const PlanRequest& request);
+
+}  // namespace hexplan

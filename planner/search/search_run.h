@@ -1,0 +1,209 @@
+#pragma once
+// What the three MCTS variants share: the domain they search, the committed plan, the
+// status, counters, the rollout, and the event sink. A variant advances one iteration per
+// iterate() call; a full run is `while (!finished()) iterate();`, and the server's
+// step-through calls exactly the same function.
+//
+// A Domain D provides:
+//   using State;
+//   void successors(const State&, std::vector<State>&) const;  // the action space, fixed order
+//   bool rollout_step(const State&, Rng&, State& next) const;  // the rollout policy; false: none
+//   double advance(const State&) const;  // m, progress along the start-goal direction
+//   double step(const State&) const;     // m, length of the transition that reached it
+//   double margin(const State&) const;   // m, stability margin
+//   bool at_goal(const State&) const;
+//   Vec2 position(const State&) const;   // for drawing (events)
+//   int action_code(const State&) const; // e.g. the support state (events)
+#include "core/params.h"
+#include "core/random.h"
+#include "search/tree.h"
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hexplan {
+
+enum class SearchStatus { Running, Goal, Stuck, Budget };
+
+template <class D>
+class SearchRun {
+public:
+  using State = typename D::State;
+
+  SearchRun(const D& domain, const Params& params, std::uint64_t seed, const State& start, EventSink* sink)
+      : domain_(domain), params_(params), rng_(seed), sink_(sink) {
+    committed_.push_back(start);
+    committed_stall_.push_back(0);
+  }
+  virtual ~SearchRun() = default;
+
+  virtual void iterate() = 0;
+  bool finished() const { return status_ != SearchStatus::Running; }
+  SearchStatus status() const { return status_; }
+  const std::string& reason() const { return reason_; }
+  const std::vector<State>& committed() const { return committed_; }
+  const Tree<State>& tree() const { return tree_; }
+  std::uint32_t root() const { return root_; }
+  std::uint64_t nodes_created() const { return nodes_created_; }
+  std::uint64_t rollouts() const { return rollouts_; }
+  std::uint64_t iterations() const { return iterations_; }
+  // Ends the run now with status budget (node or time cap reached outside the search).
+  void stop_with_budget(std::string reason) { finish(SearchStatus::Budget, std::move(reason)); }
+
+protected:
+  struct RolloutResult {
+    double end_advance = 0;  // m
+    int steps = 0;
+    bool goal = false;
+    bool horizon = false;    // reached stop_advance
+  };
+
+  std::uint8_t stall_after(const State& parent, std::uint8_t parent_stall, const State& child) const {
+    if (domain_.advance(child) - domain_.advance(parent) < params_.progress_eps)
+      return static_cast<std::uint8_t>(std::min(parent_stall + 1, 255));
+    return 0;
+  }
+  bool stuck(std::uint8_t stall) const { return stall >= params_.n_stop; }
+
+  // Rolls out from `from` with the domain's policy until the goal, `stop_advance`, the
+  // stuck rule (the stall count carries on from `stall`), no action, or `max_steps`.
+  RolloutResult rollout(const State& from, std::uint8_t stall, int max_steps, double stop_advance,
+                        std::vector<State>* states, std::uint32_t node_for_event) {
+    ++rollouts_;
+    RolloutResult r;
+    State cur = from, next;
+    std::vector<Vec2> points;
+    if (sink_) points.push_back(domain_.position(from));
+    while (true) {
+      if (domain_.at_goal(cur)) { r.goal = true; break; }
+      if (domain_.advance(cur) >= stop_advance) { r.horizon = true; break; }
+      if (stuck(stall) || r.steps >= max_steps) break;
+      if (!domain_.rollout_step(cur, rng_, next)) break;
+      stall = stall_after(cur, stall, next);
+      cur = next;
+      ++r.steps;
+      if (states) states->push_back(cur);
+      if (sink_) points.push_back(domain_.position(cur));
+    }
+    r.end_advance = domain_.advance(cur);
+    if (sink_) {
+      SearchEvent e;
+      e.kind = EventKind::Rollout;
+      e.node = node_for_event;
+      e.value = r.end_advance;
+      e.points = std::move(points);
+      sink_->on_event(std::move(e));
+    }
+    return r;
+  }
+
+  std::uint32_t add_node(std::uint32_t parent, const State& s) {
+    const auto& p = tree_[parent];
+    const std::uint32_t id = tree_.add_child(parent, s, stall_after(p.state, p.stall, s));
+    ++nodes_created_;
+    if (sink_) emit_node_added(id);
+    return id;
+  }
+  std::uint32_t reset_tree(const State& s, std::uint8_t stall) {
+    root_ = tree_.add_root(s);
+    tree_[root_].stall = stall;
+    ++nodes_created_;
+    if (sink_) {
+      SearchEvent e;
+      e.kind = EventKind::SearchReset;
+      e.node = root_;
+      sink_->on_event(std::move(e));
+      emit_node_added(root_);
+    }
+    return root_;
+  }
+  void emit_node_added(std::uint32_t id) {
+    const auto& n = tree_[id];
+    SearchEvent e;
+    e.kind = EventKind::NodeAdded;
+    e.node = id;
+    e.parent = n.parent;
+    e.depth = n.depth;
+    e.visits = n.visits;
+    e.value = n.value;
+    e.action = domain_.action_code(n.state);
+    e.step = domain_.step(n.state);
+    e.advance = domain_.advance(n.state);
+    e.points.push_back(domain_.position(n.state));
+    sink_->on_event(std::move(e));
+  }
+  void emit(EventKind kind, std::uint32_t node, std::vector<std::uint32_t> nodes = {},
+            std::vector<double> values = {}, double value = 0) {
+    if (!sink_) return;
+    SearchEvent e;
+    e.kind = kind;
+    e.node = node;
+    e.value = value;
+    e.nodes = std::move(nodes);
+    e.values = std::move(values);
+    sink_->on_event(std::move(e));
+  }
+
+  // Appends the tree path below `from` (exclusive) down to `to` to the plan, applying the
+  // shared stop rules. Returns false when the run finished.
+  bool commit_path(std::uint32_t from, std::uint32_t to) {
+    const std::vector<std::uint32_t> p = tree_.path(from, to);
+    for (std::size_t k = 1; k < p.size(); ++k) {
+      const auto& n = tree_[p[k]];
+      committed_.push_back(n.state);
+      committed_stall_.push_back(n.stall);
+      if (sink_) {
+        SearchEvent e;
+        e.kind = EventKind::StepCommitted;
+        e.node = p[k];
+        e.step_index = static_cast<int>(committed_.size() - 1);
+        sink_->on_event(std::move(e));
+      }
+      if (domain_.at_goal(n.state)) {
+        finish(SearchStatus::Goal, "reached the goal");
+        return false;
+      }
+      if (stuck(n.stall)) {
+        finish(SearchStatus::Stuck, std::to_string(params_.n_stop) +
+                                        " consecutive transitions advanced less than " +
+                                        fmt(params_.progress_eps) + " m");
+        return false;
+      }
+      if (static_cast<int>(committed_.size()) - 1 >= params_.step_cap) {
+        finish(SearchStatus::Budget, "reached the step cap of " + std::to_string(params_.step_cap) + " transitions");
+        return false;
+      }
+    }
+    return true;
+  }
+  bool node_cap_reached() const { return tree_.size() >= static_cast<std::size_t>(params_.max_nodes); }
+
+  void finish(SearchStatus s, std::string reason) {
+    if (finished()) return;
+    status_ = s;
+    reason_ = std::move(reason);
+    emit(EventKind::Finished, kNoNode);
+  }
+  static std::string fmt(double v) {
+    std::string s = std::to_string(v);
+    while (s.size() > 1 && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
+  }
+
+  const D& domain_;
+  Params params_;
+  Rng rng_;
+  EventSink* sink_;
+  Tree<State> tree_;
+  std::uint32_t root_ = 0;
+  std::vector<State> committed_;
+  std::vector<std::uint8_t> committed_stall_;
+  SearchStatus status_ = SearchStatus::Running;
+  std::string reason_;
+  std::uint64_t nodes_created_ = 0, rollouts_ = 0, iterations_ = 0;
+  std::vector<State> scratch_;
+};
+
+}  // namespace hexplan

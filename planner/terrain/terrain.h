@@ -1,0 +1,50 @@
+#pragma once
+// The resolved terrain: every place a foot may land, as one indexed list of points, with a
+// uniform-grid spatial index for workspace-sector queries (MODEL.md §3).
+#include "geometry/sector.h"
+#include "terrain/map_spec.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace hexplan {
+
+using FootholdId = std::int32_t;
+constexpr FootholdId kNoFoothold = -1;  // a leg held up
+
+class Terrain {
+public:
+  // Resolves the map: explicit points, then the region grid points (multiples of the
+  // resolution inside a region and in no hole), then the start pad; coincident points
+  // (closer than 1e-7 m) are kept once. Throws std::invalid_argument when the resolved map
+  // exceeds kMaxMapPoints.
+  Terrain(MapSpec spec, const std::vector<Vec2>& start_pad);
+
+  const MapSpec& spec() const { return spec_; }
+  const std::vector<Vec2>& footholds() const { return points_; }
+  const Vec2& foothold(FootholdId id) const { return points_[static_cast<std::size_t>(id)]; }
+  std::size_t size() const { return points_.size(); }
+  // Index of the start-pad point of each leg (the six nominal start footholds).
+  const std::vector<FootholdId>& start_pad() const { return start_pad_ids_; }
+
+  // The footholds inside the sector, appended to `out` in ascending id order.
+  void query(const AnnularSector& sector, std::vector<FootholdId>& out) const;
+  // The foothold nearest p within tol (m), or kNoFoothold.
+  FootholdId find(const Vec2& p, double tol) const;
+
+private:
+  void build_index();
+  std::pair<int, int> cell_of(const Vec2& p) const;
+
+  MapSpec spec_;
+  std::vector<Vec2> points_;
+  std::vector<FootholdId> start_pad_ids_;
+  // Grid index: CSR layout, cells row-major over the points' bounding box.
+  double cell_ = 0.25;  // m
+  Vec2 origin_ = Vec2::Zero();
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::uint32_t> cell_start_;
+  std::vector<FootholdId> cell_items_;
+};
+
+}  // namespace hexplan

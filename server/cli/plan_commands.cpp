@@ -1,0 +1,122 @@
+// plan, map, methods, params, check.
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "io/files.h"
+#include "plan/planner.h"
+#include "plan/validate.h"
+
+#include <cstdio>
+#include <iostream>
+
+namespace hexplan::cli {
+
+namespace {
+
+void write_output(const std::string& out, const std::string& text) {
+  if (out.empty() || out == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+  } else {
+    io::write_file_atomic(out, text);
+  }
+}
+
+std::string summary(const Plan& p) {
+  const PlanResult& r = p.result;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "%s on %s (seed %llu): %s, advance %.3f m in %d steps (%.3f m/step), %.3f s (%.3f ms/step), %llu nodes, %llu rollouts: %s",
+                method_info(p.method).name, p.map.name.c_str(), static_cast<unsigned long long>(p.seed),
+                status_name(r.status), r.advance, r.steps, r.avg_step_length, r.planning_time_s, r.time_per_step_ms,
+                static_cast<unsigned long long>(r.nodes), static_cast<unsigned long long>(r.rollouts), r.reason.c_str());
+  return buf;
+}
+
+}  // namespace
+
+int plan_command(const Argv& argv) {
+  const Args args(argv, {"map", "method", "seed", "broken", "set", "out", "robot"}, {"tree"});
+  if (!args.positionals().empty()) throw io::InputError(args.positionals()[0], "unexpected argument");
+  if (!args.has("map")) throw io::InputError("--map", "is required (a built-in map name or a path)");
+  if (!args.has("method")) throw io::InputError("--method", "is required (see `hexplan methods`)");
+  PlanRequest rq;
+  const auto method = method_from_name(args.get("method"));
+  if (!method) throw io::InputError("--method", "unknown method \"" + args.get("method") + "\" (see `hexplan methods`)");
+  rq.method = *method;
+  rq.map = io::load_map(args.get("map"));
+  rq.robot = io::load_robot(args.get("robot", "elspider"));
+  rq.seed = args.get_seed("seed", 1);
+  rq.broken = io::broken_from_text(args.get("broken"));
+  apply_sets(rq.params, args.all("set"));
+  PlanRun run(rq);
+  run.run_to_end();
+  const Plan plan = run.plan();
+  io::json j = io::plan_to_json(plan);
+  if (args.has("tree")) j["tree"] = io::tree_to_json(run.tree_records());
+  write_output(args.get("out"), j.dump(1) + "\n");
+  std::fprintf(stderr, "%s\n", summary(plan).c_str());
+  return 0;
+}
+
+int map_command(const Argv& argv) {
+  const Args args(argv, {"count", "seed", "name", "out"});
+  if (args.positionals().size() != 1 || args.positionals()[0] != "random")
+    throw io::InputError("map", "the only map generator is `hexplan map random --count N --seed S`");
+  MapSpec m;
+  const int count = static_cast<int>(args.get_int("count", 300, 0, io::kMaxRandomCount));
+  const std::uint64_t seed = args.get_seed("seed", 1);
+  m.name = args.get("name", "random-" + std::to_string(count) + "-seed" + std::to_string(seed));
+  m.description = "Paper random field (§IV-A): " + std::to_string(count) + " footholds uniform at random, seed " +
+                  std::to_string(seed) + ".";
+  m.random = RandomField{count, seed};
+  expand_random(m);
+  write_output(args.get("out"), io::map_to_json(m).dump(1) + "\n");
+  return 0;
+}
+
+int methods_command(const Argv& argv) {
+  const Args args(argv, {}, {"json"});
+  if (args.has("json")) {
+    std::printf("%s\n", io::method_registry_json().dump(2).c_str());
+    return 0;
+  }
+  for (const MethodInfo& m : method_registry()) std::printf("%-17s %-26s %s\n", m.name, m.title, m.help);
+  return 0;
+}
+
+int params_command(const Argv& argv) {
+  const Args args(argv, {}, {"json"});
+  if (args.has("json")) {
+    std::printf("%s\n", io::param_registry_json().dump(2).c_str());
+    return 0;
+  }
+  std::printf("%-21s %-10s %-22s %-6s %-14s %s\n", "name", "default", "range", "unit", "methods", "meaning");
+  for (const ParamInfo& p : param_registry()) {
+    char range[64];
+    std::snprintf(range, sizeof range, "[%g, %g]", p.min_value, p.max_value);
+    std::printf("%-21s %-10g %-22s %-6s %-14s %s\n", p.name, p.default_value, range, p.unit, p.methods, p.help);
+  }
+  return 0;
+}
+
+int check_command(const Argv& argv) {
+  const Args args(argv, {});
+  if (args.positionals().size() != 1) throw io::InputError("check", "expects one plan file: hexplan check PLAN.json");
+  const std::string path = args.positionals()[0];
+  const Plan plan = io::plan_from_json(io::parse_json(io::read_file(path), path, 64));
+  const std::vector<Violation> violations = check_plan(plan);
+  for (const Violation& v : violations) {
+    if (v.leg >= 0) std::printf("step %d, leg L%d: %s\n", v.step, v.leg + 1, v.message.c_str());
+    else std::printf("step %d: %s\n", v.step, v.message.c_str());
+  }
+  const int transitions = static_cast<int>(plan.states.size()) - 1;
+  if (violations.empty()) {
+    std::printf("valid: %zu states, %d transitions satisfy every invariant of MODEL.md §6\n", plan.states.size(),
+                std::max(transitions, 0));
+    return 0;
+  }
+  std::printf("invalid: %zu violations in %d transitions\n", violations.size(), std::max(transitions, 0));
+  return 1;
+}
+
+}  // namespace hexplan::cli
