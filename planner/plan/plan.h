@@ -71,6 +71,7 @@ struct Plan {
 struct TreeNodeRecord {
   std::uint32_t id = 0, parent = 0xFFFFFFFFu, depth = 0, visits = 0;
   double value = 0, step = 0, advance = 0;
+  double x = 0, y = 0;  // m, body position of the node's state
   LegMask support = 0;
   bool on_plan = false;  // part of the committed path
 };

@@ -317,12 +317,25 @@ std::vector<TreeNodeRecord> PlanRun::tree_records() const {
     r.step = n.state.step;
     r.advance = n.state.advance;
     r.support = n.state.support;
+    r.x = n.state.body.x();
+    r.y = n.state.body.y();
     out.push_back(r);
   }
   std::uint32_t end = m.search->root();
   if (auto* fast = dynamic_cast<const FastMcts<HexDomain>*>(m.search.get())) end = fast->master_end();
   for (std::uint32_t n = end; n != kNoNode && n < out.size(); n = tree[n].parent) out[n].on_plan = true;
   return out;
+}
+
+std::uint32_t PlanRun::search_root() const {
+  return impl_->search ? impl_->search->root() : kNoNode;
+}
+
+std::vector<std::uint32_t> PlanRun::master_branch() const {
+  const Impl& m = *impl_;
+  auto* fast = m.search ? dynamic_cast<const FastMcts<HexDomain>*>(m.search.get()) : nullptr;
+  if (!fast) return {};
+  return m.search->tree().path(m.search->root(), fast->master_end());
 }
 
 std::optional<HexState> PlanRun::node_state(std::uint32_t node) const {

@@ -59,6 +59,11 @@ public:
   // The search tree (empty for the gaits).
   std::vector<TreeNodeRecord> tree_records() const;
   StateRecord record(const HexState& s) const;
+  // The current search root (Sliding: the sliding root; standard: this search's root), or
+  // kNoNode for the gaits.
+  std::uint32_t search_root() const;
+  // Fast-MCTS: the master branch, root first (empty for other methods).
+  std::vector<std::uint32_t> master_branch() const;
   // The state of a tree node (search methods), for "click a node to see its state".
   std::optional<HexState> node_state(std::uint32_t node) const;
 

@@ -458,7 +458,7 @@ json tree_to_json(const std::vector<TreeNodeRecord>& tree) {
   // Columns rather than objects: a 100,000-node tree stays a few megabytes.
   json id = json::array(), parent = json::array(), depth = json::array(), visits = json::array(),
        value = json::array(), step = json::array(), advance = json::array(), support = json::array(),
-       on_plan = json::array();
+       on_plan = json::array(), x = json::array(), y = json::array();
   for (const TreeNodeRecord& n : tree) {
     id.push_back(n.id);
     parent.push_back(n.parent == 0xFFFFFFFFu ? json(nullptr) : json(n.parent));
@@ -467,11 +467,13 @@ json tree_to_json(const std::vector<TreeNodeRecord>& tree) {
     value.push_back(n.value);
     step.push_back(n.step);
     advance.push_back(n.advance);
+    x.push_back(n.x);
+    y.push_back(n.y);
     support.push_back(support_state_string(n.support));
     on_plan.push_back(n.on_plan);
   }
   return {{"id", id}, {"parent", parent}, {"depth", depth}, {"visits", visits}, {"value", value},
-          {"step", step}, {"advance", advance}, {"support", support}, {"on_plan", on_plan}};
+          {"step", step}, {"advance", advance}, {"x", x}, {"y", y}, {"support", support}, {"on_plan", on_plan}};
 }
 
 std::vector<TreeNodeRecord> tree_from_json(const json& j, const std::string& field) {
@@ -499,6 +501,13 @@ std::vector<TreeNodeRecord> tree_from_json(const json& j, const std::string& fie
     r.step = number(step[i], at(at(field, "step"), i));
     r.advance = number(advance[i], at(at(field, "advance"), i));
     r.on_plan = on_plan[i].is_boolean() && on_plan[i].get<bool>();
+    if (auto it = j.find("x"); it != j.end() && it->is_array() && it->size() == n) r.x = number((*it)[i], at(at(field, "x"), i));
+    if (auto it = j.find("y"); it != j.end() && it->is_array() && it->size() == n) r.y = number((*it)[i], at(at(field, "y"), i));
+    if (auto it = j.find("support"); it != j.end() && it->is_array() && it->size() == n && (*it)[i].is_string()) {
+      const std::string s = (*it)[i].get<std::string>();
+      for (int leg = 0; leg < kLegs && leg < static_cast<int>(s.size()); ++leg)
+        if (s[static_cast<std::size_t>(leg)] == '1') r.support |= leg_bit(leg);
+    }
   }
   return out;
 }
