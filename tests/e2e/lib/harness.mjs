@@ -1,0 +1,62 @@
+// Shared by the e2e specs: launches Debian's Chromium through playwright-core (no browser
+// download) with a fresh user data dir, opens the app served by the `hexplan serve` that
+// run.sh started (HEXPLAN_URL), and records console errors and page errors so each test can
+// assert there were none.
+import { chromium } from 'playwright-core';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+
+export const BASE = process.env.HEXPLAN_URL || 'http://127.0.0.1:8123';
+export const CHROMIUM = process.env.HEXPLAN_CHROMIUM || '/usr/bin/chromium';
+export const VIEWPORT = { width: 1440, height: 900 };
+const ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync',
+  '--font-render-hinting=none', '--force-color-profile=srgb', '--hide-scrollbars'];
+
+// Opens a browser context; returns {context, page, errors, close}.
+export async function openApp(hash = '', opts = {}) {
+  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'hexplan-e2e-'));
+  const context = await chromium.launchPersistentContext(dir, {
+    executablePath: CHROMIUM, args: ARGS, headless: true,
+    viewport: opts.viewport || VIEWPORT, deviceScaleFactor: 1, reducedMotion: 'reduce',
+    acceptDownloads: true,
+  });
+  const page = context.pages()[0] || (await context.newPage());
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(`console.error: ${m.text()}`); });
+  page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  page.setDefaultTimeout(30000);
+  await page.goto(BASE + '/' + (hash ? '#' + hash : ''));
+  await waitReady(page);
+  const close = async () => {
+    await context.close();
+    fs.rmSync(dir, { recursive: true, force: true });
+  };
+  return { context, page, errors, close };
+}
+
+export async function waitReady(page) {
+  await page.waitForFunction(() => window.hexplan && window.hexplan.state.ready, null, { timeout: 20000 });
+}
+export const state = (page) => page.evaluate(() => window.hexplan.state);
+export async function waitState(page, fn, arg, timeout = 60000) {
+  await page.waitForFunction(new Function('arg', `const s = window.hexplan.state; return (${fn})(s, arg);`), arg, { timeout, polling: 100 });
+  return state(page);
+}
+export async function api(method, route, body) {
+  const res = await fetch(BASE + route, {
+    method, headers: body ? { 'Content-Type': 'application/json' } : {}, body: body ? JSON.stringify(body) : undefined,
+  });
+  const text = await res.text();
+  return { status: res.status, body: text ? JSON.parse(text) : null };
+}
+// Screen point of a world point (metres) on the map canvas.
+export async function mapPoint(page, x, y) {
+  return page.evaluate(([x, y]) => {
+    const v = window.__hexplanApp && document.querySelector('[data-testid=map-canvas]');
+    const r = v.getBoundingClientRect();
+    const [sx, sy] = window.hexplan.mapToScreen(x, y);
+    return [r.left + sx, r.top + sy];
+  }, [x, y]);
+}

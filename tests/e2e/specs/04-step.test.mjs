@@ -1,0 +1,63 @@
+// Step a standard MCTS run: 10 iterations add exactly 10 nodes below the root (11 in all),
+// the same count the API reports; one more step plays its phases one by one with captions.
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { openApp, state, waitState, api } from '../lib/harness.mjs';
+import { expectScreenshot } from '../lib/screenshot.mjs';
+
+test('step mcts 10 iterations, then one phase by phase', async () => {
+  const app = await openApp('map=flat&method=mcts&seed=3');
+  try {
+    const { page, errors } = app;
+    await page.click('#step-10');
+    let s = await waitState(page, (s) => s.status === 'paused' && s.tree.nodes === 11 && s.iterations === 10);
+    assert.equal(await page.getByTestId('status').textContent(), 'paused');
+    assert.equal(s.run.mode, 'step');
+    assert.equal(s.tree.nodes, 11, 'root + one node per iteration');
+    const run = await api('GET', `/api/runs/${s.run.id}`);
+    assert.equal(run.body.status, 'paused');
+    assert.equal(run.body.progress.iterations, 10);
+    assert.equal(run.body.progress.nodes, 11);
+    // the tree the server holds agrees node for node
+    const withTree = await api('GET', `/api/runs/${s.run.id}?tree=1`);
+    assert.equal(withTree.body.tree.id.length, 11);
+    assert.equal(s.committedSteps, 0);
+    await page.waitForTimeout(300);
+    await expectScreenshot(page, 'tree-mcts-10', { locator: page.getByTestId('tree-view') });
+
+    // Step 1: the phases come one at a time
+    await page.getByTestId('step-button').click();
+    await page.waitForFunction(() => document.querySelector('.phase.current')?.dataset.phase === 'select');
+    assert.match(await page.textContent('#caption'), /Select\./);
+    await page.waitForFunction(() => document.querySelector('.phase.current')?.dataset.phase === 'expand', null, { timeout: 5000 });
+    assert.match(await page.textContent('#caption'), /Expand\./);
+    // the next-phase button skips the wait
+    await page.click('#phase-next');
+    await page.waitForFunction(() => ['rollout', 'backup'].includes(document.querySelector('.phase.current')?.dataset.phase));
+    s = await waitState(page, (s) => !s.phasesPending && s.tree.nodes === 12 && s.iterations === 11, null, 10000);
+    assert.match(await page.textContent('#caption'), /Backup\./);
+    const run2 = await api('GET', `/api/runs/${s.run.id}`);
+    assert.equal(run2.body.progress.iterations, 11);
+    assert.equal(run2.body.progress.nodes, 12);
+    // cancel ends it
+    await page.getByTestId('cancel-button').click();
+    await waitState(page, (s) => s.status === 'finished');
+    assert.deepEqual(errors, []);
+  } finally {
+    await app.close();
+  }
+});
+
+test('fast-mcts in step mode shows its master branch', async () => {
+  const app = await openApp('map=flat&method=fast-mcts-random&seed=1');
+  try {
+    const { page, errors } = app;
+    await page.click('#step-10');
+    const s = await waitState(page, (s) => s.status !== 'running' && s.iterations >= 1 && s.tree.masterBranch > 1);
+    assert.ok(s.tree.nodes > 10);
+    assert.deepEqual(errors, []);
+    await page.getByTestId('cancel-button').click().catch(() => {});
+  } finally {
+    await app.close();
+  }
+});

@@ -1,0 +1,186 @@
+// Compare: runs several methods on the same map (same legs, seed and parameters) and shows
+// their metrics in one table and their paths side by side, each on a small copy of the map
+// (and all together on the main map). At most four runs go at once (the server's cap);
+// the rest wait for a slot.
+import { api } from './api.js';
+
+export const COMPARE_COLOURS = {
+  tripod: '#8d6e63', wave: '#9e9d24', 'free-gait': '#00897b', mcts: '#5e35b1',
+  'fast-mcts-random': '#e53935', 'fast-mcts-expert': '#fb8c00', 'sliding-mcts': '#1e88e5',
+};
+const MAX_PARALLEL = 4;
+
+export class Compare {
+  constructor(els, ctx) {
+    this.els = els;   // {methods, grid, run, clear}
+    this.ctx = ctx;   // {methods(), body(method), doc, changed(), message()}
+    this.entries = [];
+    this.generation = 0;
+    els.run.addEventListener('click', () => this.start());
+    els.clear.addEventListener('click', () => this.clear());
+  }
+  renderChoices(methods) {
+    const box = this.els.methods;
+    box.innerHTML = '';
+    for (const m of methods) {
+      const l = document.createElement('label');
+      const c = document.createElement('input');
+      c.type = 'checkbox'; c.value = m.name;
+      c.checked = ['tripod', 'free-gait', 'fast-mcts-random', 'sliding-mcts'].includes(m.name);
+      l.appendChild(c);
+      l.appendChild(document.createTextNode(m.title || m.name));
+      l.title = m.help || '';
+      box.appendChild(l);
+    }
+  }
+  chosen() { return [...this.els.methods.querySelectorAll('input:checked')].map((c) => c.value); }
+
+  clear() {
+    this.generation++;
+    for (const e of this.entries) if (e.id && !e.done) api.cancel(e.id).catch(() => {});
+    this.entries = [];
+    this.render();
+    this.ctx.changed();
+  }
+  async start() {
+    const methods = this.chosen();
+    if (!methods.length) { this.ctx.message('Tick at least one method to compare.', 'error'); return; }
+    this.clear();
+    const gen = this.generation;
+    this.entries = methods.map((m) => ({ method: m, status: 'waiting', id: null, result: null, plan: null, error: null, progress: null, done: false }));
+    this.render();
+    let next = 0;
+    const launch = async () => {
+      while (next < this.entries.length && gen === this.generation) {
+        const e = this.entries[next++];
+        await this.runOne(e, gen);
+      }
+    };
+    await Promise.all(Array.from({ length: Math.min(MAX_PARALLEL - 1, this.entries.length) }, launch));
+  }
+  async runOne(e, gen) {
+    try {
+      const body = this.ctx.body(e.method);
+      let r;
+      for (let tries = 0; ; tries++) {
+        try { r = await api.createRun({ ...body, mode: 'run' }); break; } catch (err) {
+          if (err.status === 429 && tries < 120) { await sleep(500); continue; }
+          throw err;
+        }
+      }
+      e.id = r.id; e.status = 'running';
+      this.render();
+      while (gen === this.generation) {
+        await sleep(300);
+        const s = await api.run(e.id);
+        e.progress = s.progress;
+        if (s.status !== 'running' && s.status !== 'paused') {
+          e.status = s.status; e.result = s.result; e.plan = s.plan; e.done = true;
+          break;
+        }
+        this.renderProgress(e);
+      }
+    } catch (err) {
+      e.status = 'error'; e.error = err.message; e.done = true;
+    }
+    if (gen === this.generation) { this.render(); this.ctx.changed(); }
+  }
+
+  renderProgress(e) {
+    const el = this.els.grid.querySelector(`[data-method="${e.method}"] .m`);
+    if (el && e.progress) el.textContent = `running: ${e.progress.iterations} iterations, ${e.progress.steps} steps, ${(e.progress.advance || 0).toFixed(2)} m`;
+  }
+  render() {
+    const grid = this.els.grid;
+    grid.innerHTML = '';
+    if (!this.entries.length) return;
+    grid.appendChild(this.table());
+    for (const e of this.entries) {
+      const card = document.createElement('div');
+      card.className = 'compare-card'; card.dataset.method = e.method;
+      const h = document.createElement('h3');
+      const title = document.createElement('span');
+      const sw = document.createElement('i'); sw.className = 'swatch'; sw.style.background = COMPARE_COLOURS[e.method] || '#555';
+      title.appendChild(sw); title.appendChild(document.createTextNode(e.method));
+      const st = document.createElement('span'); st.textContent = e.result ? e.result.status : e.status;
+      h.appendChild(title); h.appendChild(st);
+      const cv = document.createElement('canvas');
+      const m = document.createElement('div'); m.className = 'm';
+      m.textContent = e.error ? e.error : e.result ? summary(e.result) : e.status;
+      card.appendChild(h); card.appendChild(cv); card.appendChild(m);
+      grid.appendChild(card);
+      requestAnimationFrame(() => this.drawMini(cv, e));
+    }
+  }
+  table() {
+    const t = document.createElement('table');
+    t.className = 'compare';
+    const cols = [['method', null], ['advance m', (r) => r.advance, 'max'], ['steps', (r) => r.steps], ['m/step', (r) => r.avg_step_length, 'max'],
+      ['margin m', (r) => r.mean_margin, 'max'], ['time s', (r) => r.planning_time_s, 'min'], ['nodes', (r) => r.nodes]];
+    const head = document.createElement('tr');
+    for (const [name] of cols) { const th = document.createElement('th'); th.textContent = name; head.appendChild(th); }
+    t.appendChild(head);
+    const done = this.entries.filter((e) => e.result);
+    for (const e of this.entries) {
+      const tr = document.createElement('tr');
+      cols.forEach(([name, get, best]) => {
+        const td = document.createElement('td');
+        if (!get) { td.textContent = e.method + (e.result && e.result.reached_goal ? ' ✓' : ''); td.style.color = COMPARE_COLOURS[e.method]; }
+        else if (e.result) {
+          const v = get(e.result);
+          td.textContent = Number.isInteger(v) ? String(v) : Number(v).toFixed(name === 'time s' ? 3 : 2);
+          if (best && done.length > 1) {
+            const vals = done.map((d) => get(d.result));
+            const b = best === 'max' ? Math.max(...vals) : Math.min(...vals);
+            if (v === b) td.className = 'best';
+          }
+        } else td.textContent = '…';
+        tr.appendChild(td);
+      });
+      t.appendChild(tr);
+    }
+    return t;
+  }
+  drawMini(cv, e) {
+    const r = cv.getBoundingClientRect();
+    const dpr = window.devicePixelRatio || 1;
+    cv.width = Math.round(r.width * dpr); cv.height = Math.round(r.height * dpr);
+    const ctx = cv.getContext('2d');
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    const map = (e.plan && e.plan.map) || this.ctx.doc.map;
+    const b = map.bounds;
+    const s = Math.min((r.width - 8) / (b.xmax - b.xmin), (r.height - 8) / (b.ymax - b.ymin));
+    const ox = (r.width - s * (b.xmax - b.xmin)) / 2, oy = (r.height - s * (b.ymax - b.ymin)) / 2;
+    const P = (x, y) => [ox + (x - b.xmin) * s, oy + (b.ymax - y) * s];
+    ctx.fillStyle = '#fff'; ctx.fillRect(ox, oy, s * (b.xmax - b.xmin), s * (b.ymax - b.ymin));
+    for (const h of map.holes || []) {
+      if (h.shape !== 'rect') continue;
+      const [x0, y0] = P(h.min[0], h.max[1]), [x1, y1] = P(h.max[0], h.min[1]);
+      ctx.fillStyle = '#f3d6d6'; ctx.fillRect(x0, y0, x1 - x0, y1 - y0);
+    }
+    ctx.fillStyle = '#555';
+    for (const p of map.points || []) { const [x, y] = P(p[0], p[1]); ctx.fillRect(x - 0.5, y - 0.5, 1.2, 1.2); }
+    const [gx, gy] = P(map.goal.x, map.goal.y);
+    ctx.strokeStyle = '#2e7d32'; ctx.beginPath(); ctx.arc(gx, gy, 3, 0, Math.PI * 2); ctx.stroke();
+    if (!e.plan) return;
+    ctx.strokeStyle = COMPARE_COLOURS[e.method] || '#333'; ctx.lineWidth = 2;
+    ctx.beginPath();
+    e.plan.states.forEach((st, k) => { const [x, y] = P(st.body[0], st.body[1]); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+    ctx.stroke();
+    const last = e.plan.states[e.plan.states.length - 1];
+    const [lx, ly] = P(last.body[0], last.body[1]);
+    ctx.fillStyle = ctx.strokeStyle; ctx.beginPath(); ctx.arc(lx, ly, 3, 0, Math.PI * 2); ctx.fill();
+  }
+  // Paths of the finished comparisons, for the main map.
+  paths() {
+    return this.entries.filter((e) => e.plan).map((e) => ({ method: e.method, colour: COMPARE_COLOURS[e.method] || '#333', points: e.plan.states.map((s) => s.body) }));
+  }
+  snapshot() {
+    return this.entries.map((e) => ({ method: e.method, status: e.result ? e.result.status : e.status, advance: e.result ? e.result.advance : null, steps: e.result ? e.result.steps : null }));
+  }
+}
+
+export function summary(r) {
+  return `${r.status}: advance ${r.advance.toFixed(3)} m in ${r.steps} steps (${r.avg_step_length.toFixed(3)} m/step), margin ${r.mean_margin.toFixed(3)} m\n${r.planning_time_s.toFixed(3)} s (${r.time_per_step_ms.toFixed(2)} ms/step), ${r.nodes} nodes, ${r.rollouts} rollouts`;
+}
+const sleep = (ms) => new Promise((res) => setTimeout(res, ms));

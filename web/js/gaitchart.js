@@ -1,0 +1,136 @@
+// The gait chart (paper Fig. 13): one row per leg, one column per committed transition;
+// support yellow, swing black, fault red. Columns are appended as steps commit; hovering a
+// column shows that step, clicking it moves the playback there.
+
+const COLOURS = { support: '#f2c200', swing: '#1b1b1b', fault: '#d32f2f' };
+const LEFT = 30, TOP = 6, BOTTOM = 16;
+
+export class GaitChart {
+  constructor(canvas, tip) {
+    this.canvas = canvas;
+    this.tip = tip;
+    this.ctx = canvas.getContext('2d');
+    this.columns = [];   // columns[k-1] = six of "support" | "swing" | "fault" for transition k
+    this.cursor = -1;    // highlighted transition (1-based), -1 for none
+    this.hoverCol = -1;
+    this.onPick = null;  // (k) => void
+    this.describe = null; // (k) => text for the tooltip
+    this.pending = false;
+    new ResizeObserver(() => this.resize()).observe(canvas);
+    this.resize();
+    this.bind();
+  }
+  resize() {
+    const r = this.canvas.getBoundingClientRect();
+    this.dpr = window.devicePixelRatio || 1;
+    this.w = Math.max(1, Math.round(r.width)); this.h = Math.max(1, Math.round(r.height));
+    this.canvas.width = Math.round(this.w * this.dpr); this.canvas.height = Math.round(this.h * this.dpr);
+    this.invalidate();
+  }
+  invalidate() {
+    if (this.pending) return;
+    this.pending = true;
+    requestAnimationFrame(() => { this.pending = false; this.draw(); });
+  }
+  clear() { this.columns = []; this.cursor = -1; this.invalidate(); }
+  set(columns) { this.columns = columns.map((c) => c.slice()); this.invalidate(); }
+  // Sets transition `index` (1-based); rows may arrive in order or fill a gap.
+  put(index, legs) {
+    while (this.columns.length < index - 1) this.columns.push(null);
+    this.columns[index - 1] = legs.slice();
+    this.invalidate();
+  }
+  truncate(n) { if (this.columns.length > n) { this.columns.length = n; this.invalidate(); } }
+  setCursor(k) { if (k !== this.cursor) { this.cursor = k; this.invalidate(); } }
+  // Per leg, the cell values (test hook and exports).
+  rows() {
+    return Array.from({ length: 6 }, (_, i) => this.columns.map((c) => (c ? c[i] : null)));
+  }
+  geometry() {
+    const n = Math.max(1, this.columns.length);
+    const avail = this.w - LEFT - 8;
+    const cw = Math.min(18, avail / n);
+    const rh = (this.h - TOP - BOTTOM) / 6;
+    return { cw, rh, n };
+  }
+  colAt(x) {
+    const { cw } = this.geometry();
+    const k = Math.floor((x - LEFT) / cw);
+    return k >= 0 && k < this.columns.length ? k + 1 : -1;
+  }
+
+  draw() {
+    const ctx = this.ctx;
+    ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
+    ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, this.w, this.h);
+    const { cw, rh } = this.geometry();
+    ctx.font = 'bold 10px "DejaVu Sans", sans-serif'; ctx.textBaseline = 'middle'; ctx.textAlign = 'right';
+    for (let i = 0; i < 6; i++) {
+      ctx.fillStyle = '#444';
+      ctx.fillText('L' + (i + 1), LEFT - 6, TOP + rh * (i + 0.5));
+    }
+    ctx.fillStyle = '#f3f4f6';
+    ctx.fillRect(LEFT, TOP, this.w - LEFT - 8, rh * 6);
+    const gap = cw >= 5 ? 1 : 0;
+    for (let k = 0; k < this.columns.length; k++) {
+      const c = this.columns[k];
+      if (!c) continue;
+      const x = LEFT + k * cw;
+      for (let i = 0; i < 6; i++) {
+        ctx.fillStyle = COLOURS[c[i]] || '#999';
+        ctx.fillRect(x, TOP + i * rh + 1, Math.max(1, cw - gap), rh - 2);
+      }
+    }
+    // the playback cursor and the hovered column
+    const mark = (k, colour, width) => {
+      if (k < 1 || k > this.columns.length) return;
+      ctx.strokeStyle = colour; ctx.lineWidth = width;
+      ctx.strokeRect(LEFT + (k - 1) * cw - 0.5, TOP - 0.5, Math.max(2, cw) + 1, rh * 6 + 1);
+    };
+    mark(this.hoverCol, 'rgba(36,99,214,0.7)', 1.5);
+    mark(this.cursor, '#2463d6', 2);
+    // step axis
+    ctx.fillStyle = '#5f6b7a'; ctx.font = '9px "DejaVu Sans", sans-serif'; ctx.textAlign = 'center'; ctx.textBaseline = 'top';
+    const every = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000].find((e) => e * cw >= 24) || 1000;
+    for (let k = every; k <= this.columns.length; k += every) {
+      ctx.fillText(String(k), LEFT + (k - 0.5) * cw, TOP + rh * 6 + 3);
+    }
+    if (!this.columns.length) {
+      ctx.fillStyle = '#8a94a3'; ctx.font = '11px "DejaVu Sans", sans-serif'; ctx.textBaseline = 'middle';
+      ctx.fillText('The gait chart fills in as steps are committed.', LEFT + (this.w - LEFT) / 2, TOP + rh * 3);
+    }
+  }
+
+  bind() {
+    const c = this.canvas;
+    c.addEventListener('pointermove', (e) => {
+      const k = this.colAt(e.offsetX);
+      if (k !== this.hoverCol) { this.hoverCol = k; this.invalidate(); }
+      if (k > 0) {
+        const col = this.columns[k - 1];
+        const lines = [`step ${k}`];
+        if (col) lines.push(col.map((v, i) => `L${i + 1} ${v}`).join('  '));
+        if (this.describe) { const d = this.describe(k); if (d) lines.push(d); }
+        this.tip.textContent = lines.join('\n');
+        this.tip.hidden = false;
+        const x = Math.min(e.offsetX + 12, this.w - this.tip.offsetWidth - 4);
+        this.tip.style.left = Math.max(0, x) + 'px';
+        this.tip.style.top = Math.max(0, e.offsetY - this.tip.offsetHeight - 8) + 'px';
+      } else this.tip.hidden = true;
+    });
+    c.addEventListener('pointerleave', () => { this.hoverCol = -1; this.tip.hidden = true; this.invalidate(); });
+    c.addEventListener('click', (e) => { const k = this.colAt(e.offsetX); if (k > 0 && this.onPick) this.onPick(k); });
+  }
+}
+
+// The gait chart of a plan's states: for transition k, a leg is support when states[k].support
+// says so, fault when it ends up and faulty, otherwise swing.
+export function gaitFromStates(states) {
+  const cols = [];
+  for (let k = 1; k < states.length; k++) {
+    const s = states[k];
+    cols.push(Array.from({ length: 6 }, (_, i) =>
+      s.support && s.support[i] ? 'support' : s.fault && s.fault[i] ? 'fault' : 'swing'));
+  }
+  return cols;
+}

@@ -1,0 +1,368 @@
+// One planning run as the UI follows it: creates it (run or step mode), follows its SSE
+// stream into the tree store, the committed states and the gait rows, plays the phases of
+// a single stepped iteration one at a time (select, expand, rollout, backup) with a caption
+// for each, and fetches the plan when the run ends.
+import { api, followRun } from './api.js';
+import { TreeStore, NONE } from './tree.js';
+import * as cap from './caption.js';
+
+const PHASE_TYPES = new Set(['select', 'expand', 'rollout', 'backup', 'master_branch']);
+export const PHASE_DELAY_MS = 900;
+
+export class RunController {
+  constructor(hooks) {
+    this.hooks = hooks; // {changed, tree, states, gait, phase, caption, rollout, finished, error}
+    this.tree = new TreeStore();
+    this.run = null;          // {id, mode, method, status, progress, result}
+    this.uiStatus = 'idle';
+    this.stream = null;
+    this.states = [];
+    this.gaitRows = [];
+    this.iterations = 0;
+    this.queue = [];          // step mode: events waiting to be shown phase by phase
+    this.animate = false;
+    this.timer = null;
+    this.oldValues = new Map();
+    this.rolloutGroup = [];
+    this.highlights = {};
+    this.captions = [];
+    this.plan = null;
+    this.busy = false;        // a request is in flight
+    this.error = null;
+    this.params = {};
+    this.lastEventSeq = 0;
+  }
+
+  get active() { return this.run && (this.run.status === 'running' || this.run.status === 'paused'); }
+  get id() { return this.run && this.run.id; }
+
+  setStatus(s) {
+    if (this.uiStatus !== s) { this.uiStatus = s; }
+    this.hooks.changed();
+  }
+
+  reset() {
+    if (this.stream) this.stream.close();
+    this.stream = null;
+    this.flushTimer();
+    this.queue = [];
+    this.tree.reset();
+    this.states = [];
+    this.gaitRows = [];
+    this.iterations = 0;
+    this.oldValues.clear();
+    this.highlights = {};
+    this.captions = [];
+    this.plan = null;
+    this.error = null;
+    this.run = null;
+    this.hooks.gait(null);
+    this.hooks.tree();
+    this.hooks.caption('');
+    this.hooks.phase(null);
+  }
+
+  // body: the POST /api/runs body. Returns true when created.
+  async start(body) {
+    this.reset();
+    this.params = body.params || {};
+    this.method = body.method;
+    this.setStatus(body.mode === 'step' ? 'paused' : 'running');
+    this.busy = true;
+    try {
+      const r = await api.createRun(body);
+      this.run = { id: r.id, mode: r.mode || body.mode, method: body.method, status: r.status, progress: null, result: null, seed: body.seed };
+      this.stream = followRun(r.id, { onEvents: (evs) => this.onEvents(evs), onError: () => this.streamLost() });
+      this.setStatus(r.status === 'paused' ? 'paused' : 'running');
+      return true;
+    } catch (e) {
+      this.error = e;
+      this.setStatus('error');
+      this.hooks.error(e);
+      return false;
+    } finally {
+      this.busy = false;
+      this.hooks.changed();
+    }
+  }
+
+  async step(n) {
+    if (!this.run) return;
+    this.flushQueue();
+    this.animate = n === 1;
+    this.busy = true;
+    this.setStatus('running');
+    try {
+      const r = await api.step(this.run.id, n);
+      this.run.status = r.status;
+      if (r.progress) this.run.progress = r.progress;
+      this.setStatus(this.mapStatus(r.status));
+    } catch (e) {
+      this.hooks.error(e);
+      this.setStatus(this.mapStatus(this.run.status));
+    } finally {
+      this.busy = false;
+      this.hooks.changed();
+    }
+  }
+
+  async pauseOrResume() {
+    if (!this.run) return;
+    const resume = this.run.status === 'paused';
+    this.busy = true;
+    try {
+      const r = resume ? await api.resume(this.run.id) : await api.pause(this.run.id);
+      this.run.status = r.status || (resume ? 'running' : 'paused');
+      if (resume) { this.run.mode = 'run'; this.flushQueue(); this.animate = false; }
+      this.setStatus(this.mapStatus(this.run.status));
+    } catch (e) {
+      this.hooks.error(e);
+    } finally {
+      this.busy = false;
+      this.hooks.changed();
+    }
+  }
+
+  async cancel() {
+    if (!this.run) return;
+    try {
+      await api.cancel(this.run.id);
+      this.run.status = 'cancelled';
+      // the stream ends with `finished`; fetch the plan in case it does not come
+      setTimeout(() => { if (!this.plan && this.run && this.run.status === 'cancelled') this.fetchPlan(); }, 600);
+    } catch (e) {
+      this.hooks.error(e);
+    }
+    this.hooks.changed();
+  }
+
+  mapStatus(s) {
+    if (s === 'running') return 'running';
+    if (s === 'paused') return 'paused';
+    if (s === 'error') return 'error';
+    if (s === 'finished' || s === 'cancelled') return 'finished';
+    return 'idle';
+  }
+
+  streamLost() {
+    // the server refused or dropped the stream for good: fall back to polling the summary
+    if (!this.run) return;
+    const poll = async () => {
+      if (!this.run || this.plan) return;
+      try {
+        const r = await api.run(this.run.id);
+        this.run.status = r.status; this.run.progress = r.progress;
+        if (r.status !== 'running' && r.status !== 'paused') { this.finish(r); return; }
+        this.hooks.changed();
+      } catch { /* keep trying */ }
+      setTimeout(poll, 500);
+    };
+    poll();
+  }
+
+  // ---- events -------------------------------------------------------------------------
+  onEvents(evs) {
+    const stepMode = this.run && this.run.mode === 'step';
+    for (const ev of evs) {
+      if (ev.type === 'snapshot') { this.flushQueue(); this.applySnapshot(ev); continue; }
+      if (stepMode && this.animate) this.queue.push(ev);
+      else this.apply(ev);
+    }
+    if (this.queue.length && !this.timer) this.pump();
+    this.hooks.tree();
+    this.hooks.changed();
+  }
+
+  applySnapshot(ev) {
+    const t = this.tree;
+    t.reset();
+    for (const n of ev.nodes || []) t.add(n);
+    if (ev.root !== undefined && ev.root !== null) t.setRoot(ev.root);
+    if (ev.master_branch) t.masterBranch = ev.master_branch.slice();
+    this.states = (ev.states || []).slice();
+    this.gaitRows = [];
+    (ev.gait || []).forEach((row, k) => {
+      const index = row.index || k + 1;
+      this.gaitRows[index - 1] = row.legs || row;
+    });
+    this.hooks.gait(this.gaitRows);
+    if (ev.run) {
+      this.run.status = ev.run.status;
+      this.run.progress = ev.run.progress;
+      if (ev.run.mode) this.run.mode = ev.run.mode;
+      this.iterations = ev.run.progress ? ev.run.progress.iterations : 0;
+    }
+    this.hooks.states(this.states);
+    if (this.run.status !== 'running' && this.run.status !== 'paused' && ev.run) this.finish(ev.run);
+  }
+
+  // Plays queued step-mode events phase by phase.
+  pump() {
+    this.timer = null;
+    while (this.queue.length) {
+      const ev = this.queue.shift();
+      this.apply(ev);
+      // merge consecutive rollouts (Fast-MCTS rolls out from every new child)
+      if (ev.type === 'rollout') {
+        while (this.queue.length && this.queue[0].type === 'rollout') this.apply(this.queue.shift());
+        this.finishRolloutGroup();
+      }
+      // the backup phase takes everything up to the end of the iteration with it
+      if (ev.type === 'backup' || ev.type === 'master_branch') {
+        while (this.queue.length && !PHASE_TYPES.has(this.queue[0].type) && this.queue[0].type !== 'iteration') this.apply(this.queue.shift());
+      }
+      if (PHASE_TYPES.has(ev.type) && this.queue.some((e) => e.type !== 'progress')) {
+        this.hooks.tree();
+        this.hooks.changed();
+        this.timer = setTimeout(() => this.pump(), PHASE_DELAY_MS);
+        return;
+      }
+    }
+    this.finishRolloutGroup();
+    this.hooks.tree();
+    this.hooks.changed();
+  }
+  nextPhase() {
+    if (this.timer) { clearTimeout(this.timer); this.pump(); }
+  }
+  flushTimer() { if (this.timer) { clearTimeout(this.timer); this.timer = null; } }
+  flushQueue() {
+    this.flushTimer();
+    while (this.queue.length) this.apply(this.queue.shift());
+    this.finishRolloutGroup();
+  }
+  get phasesPending() { return this.queue.length > 0; }
+
+  apply(ev) {
+    const t = this.tree;
+    const m = this.method || '';
+    const c = this.params.c_ucb ?? 0.3;
+    switch (ev.type) {
+      case 'node_added':
+        t.add(ev);
+        break;
+      case 'node_updated':
+        if (!this.oldValues.has(ev.id)) this.oldValues.set(ev.id, t.has(ev.id) && t.visits[ev.id] ? t.value[ev.id] : undefined);
+        t.update(ev.id, ev.visits, ev.value);
+        break;
+      case 'select':
+        this.finishRolloutGroup();
+        this.highlights = { select: { path: ev.path || [], ucb: ev.ucb || [] } };
+        this.captions = [cap.captionSelect(ev, t, m, c)];
+        this.hooks.phase('select');
+        break;
+      case 'expand':
+        this.highlights.expanded = ev.node;
+        if (m.startsWith('fast')) this.highlights = { expanded: ev.node };
+        this.captions.push(cap.captionExpand(ev, t, m));
+        this.hooks.phase('expand');
+        break;
+      case 'rollout':
+        this.rolloutGroup.push(ev);
+        this.highlights.rollout = ev.node;
+        this.hooks.rollout(ev, this.rolloutGroup.length === 1);
+        this.hooks.phase('rollout');
+        break;
+      case 'backup': {
+        this.finishRolloutGroup();
+        const old = (ev.path || []).map((id) => this.oldValues.get(id));
+        this.highlights.backup = { path: ev.path || [], values: ev.values || [], old };
+        this.captions.push(cap.captionBackup(ev, this.oldValues, m));
+        this.hooks.phase('backup');
+        break;
+      }
+      case 'master_branch':
+        this.finishRolloutGroup();
+        t.masterBranch = (ev.path || []).slice();
+        t.version++;
+        this.captions.push(cap.captionMaster(ev));
+        this.hooks.phase('backup');
+        break;
+      case 'root_slid':
+        t.setRoot(ev.root);
+        this.captions.push(`<b>Slide.</b> The decision's ${this.params.n_samp ?? 500} samples are done: the sliding root moves from node ${ev.old_root} to its best child, node ${ev.root}, keeping that subtree.`);
+        break;
+      case 'search_reset':
+        t.reset();
+        t.root = ev.root;
+        this.highlights = {};
+        this.captions.push(`<b>New search.</b> Standard MCTS starts a fresh tree at the end of the committed path.`);
+        break;
+      case 'step_committed':
+        this.states[ev.index] = ev.state;
+        this.captions.push(cap.captionCommit(ev, ev.state));
+        this.hooks.states(this.states);
+        break;
+      case 'gait_row':
+        this.gaitRows[ev.index - 1] = ev.legs;
+        this.hooks.gaitRow(ev.index, ev.legs);
+        break;
+      case 'iteration':
+        this.iterations = ev.iteration;
+        this.finishRolloutGroup();
+        this.oldValues.clear();
+        if (!m || !this.hooks.isSearch(m)) {
+          const s = this.states[this.states.length - 1];
+          if (s && !this.captions.length) this.captions = [cap.captionCommit({ index: this.states.length - 1 }, s)];
+        }
+        break;
+      case 'progress':
+        if (this.run) this.run.progress = ev.progress || ev;
+        break;
+      case 'finished':
+        if (this.run) {
+          this.run.status = ev.status === 'cancelled' ? 'cancelled' : ev.status || 'finished';
+          this.run.result = ev.result;
+        }
+        this.fetchPlan();
+        break;
+      case 'error':
+        this.error = { code: ev.code, message: ev.message };
+        if (this.run) this.run.status = 'error';
+        this.setStatus('error');
+        this.hooks.error(this.error);
+        break;
+      default:
+        break;
+    }
+    if (this.run && this.run.mode !== 'step') this.captions = [];
+    else if (PHASE_TYPES.has(ev.type) || ev.type === 'root_slid' || ev.type === 'search_reset' || ev.type === 'step_committed') {
+      if (this.captions.length > 8) this.captions = this.captions.slice(-8);
+      this.hooks.caption(this.captions.join('<br>'));
+    }
+  }
+
+  finishRolloutGroup() {
+    if (!this.rolloutGroup.length) return;
+    if (this.run && this.run.mode !== 'step') { this.rolloutGroup = []; return; }
+    this.captions.push(cap.captionRollout(this.rolloutGroup, this.tree, this.method || ''));
+    this.hooks.caption(this.captions.join('<br>'));
+    this.rolloutGroup = [];
+  }
+
+  async fetchPlan() {
+    if (!this.run) return;
+    const id = this.run.id;
+    try {
+      const r = await api.run(id);
+      if (!this.run || this.run.id !== id) return;
+      this.finish(r);
+    } catch (e) {
+      this.hooks.error(e);
+    }
+  }
+
+  finish(r) {
+    if (this.plan && this.plan === r.plan) return;
+    this.flushQueue();
+    this.run.status = r.status;
+    this.run.progress = r.progress || this.run.progress;
+    this.run.result = r.result || this.run.result;
+    this.plan = r.plan || null;
+    if (this.stream) { this.stream.close(); this.stream = null; }
+    this.setStatus(r.status === 'error' ? 'error' : 'finished');
+    this.hooks.finished(r);
+  }
+}
+
+export { NONE };

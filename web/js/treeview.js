@@ -1,0 +1,383 @@
+// The search tree on a canvas: one pixel-buffer pass draws every edge and node (no DOM,
+// no path object per node), then a few vector overlays mark what a student should look at:
+// the search root, the committed path, Fast-MCTS's master branch, the phase of the current
+// iteration (selected path with UCB terms, expanded node, backup values) and the clicked
+// node. Node size grows with visits; colour maps the value (blue low, red high).
+import { NONE } from './tree.js';
+
+const STOPS = [[0x3b, 0x4c, 0xc0], [0x8d, 0xb0, 0xfe], [0xdd, 0xdd, 0xdd], [0xf4, 0x98, 0x7a], [0xb4, 0x04, 0x26]];
+const LUT = new Uint32Array(256), LUT_DIM = new Uint32Array(256);
+for (let k = 0; k < 256; k++) {
+  const t = (k / 255) * (STOPS.length - 1), i = Math.min(STOPS.length - 2, Math.floor(t)), f = t - i;
+  const c = [0, 1, 2].map((j) => Math.round(STOPS[i][j] + (STOPS[i + 1][j] - STOPS[i][j]) * f));
+  LUT[k] = (255 << 24) | (c[2] << 16) | (c[1] << 8) | c[0];
+  const d = c.map((v) => Math.round(v * 0.3 + 255 * 0.7));
+  LUT_DIM[k] = (255 << 24) | (d[2] << 16) | (d[1] << 8) | d[0];
+}
+export const valueColour = (t) => {
+  const k = Math.max(0, Math.min(255, Math.round(t * 255)));
+  const v = LUT[k];
+  return `rgb(${v & 255},${(v >> 8) & 255},${(v >> 16) & 255})`;
+};
+const EDGE = (255 << 24) | (0xc8 << 16) | (0xc2 << 8) | 0xbc;
+const EDGE_DIM = (255 << 24) | (0xec << 16) | (0xea << 8) | 0xe8;
+const BG = (255 << 24) | (0xfd << 16) | (0xfc << 8) | 0xfb;
+
+export class TreeView {
+  constructor(canvas, store) {
+    this.canvas = canvas;
+    this.ctx = canvas.getContext('2d');
+    this.store = store;
+    this.scope = 'root';
+    this.autoFit = true;
+    this.tx = 0; this.ty = 0; this.kx = 1; this.ky = 30;
+    this.lay = null; this.layKey = '';
+    this.hl = {};          // highlights: select {path, ucb}, expanded, backup {path, values, old}, rollout
+    this.selected = NONE;  // clicked node
+    this.hover = NONE;
+    this.onSelect = null;
+    this.stats = { layoutMs: 0, drawMs: 0, frames: 0 };
+    this.pending = false;
+    this.img = null;
+    new ResizeObserver(() => this.resize()).observe(canvas);
+    this.resize();
+    this.bindInput();
+  }
+
+  resize() {
+    const r = this.canvas.getBoundingClientRect();
+    this.dpr = window.devicePixelRatio || 1;
+    this.w = Math.max(1, Math.round(r.width)); this.h = Math.max(1, Math.round(r.height));
+    this.canvas.width = Math.round(this.w * this.dpr); this.canvas.height = Math.round(this.h * this.dpr);
+    this.img = null;
+    this.invalidate();
+  }
+  invalidate() {
+    if (this.pending) return;
+    this.pending = true;
+    requestAnimationFrame(() => { this.pending = false; this.draw(); });
+  }
+  setScope(s) { this.scope = s; this.layKey = ''; this.autoFit = true; this.invalidate(); }
+  fit() { this.autoFit = true; this.invalidate(); }
+
+  topNode() {
+    const s = this.store;
+    if (this.scope === 'root' && s.has(s.root)) return s.root;
+    return s.has(s.treeRoot) ? s.treeRoot : s.root;
+  }
+  ensureLayout() {
+    const key = this.store.structVersion + ':' + this.scope + ':' + this.topNode();
+    if (key !== this.layKey || !this.lay) {
+      this.lay = this.store.layout(this.topNode());
+      this.layKey = key;
+      this.stats.layoutMs = this.lay.ms;
+    }
+    if (this.autoFit) this.doFit();
+    return this.lay;
+  }
+  doFit() {
+    const L = this.lay, W = this.w * this.dpr, H = this.h * this.dpr, pad = 14 * this.dpr;
+    const levels = Math.max(1, L.maxDepth - L.minDepth);
+    this.kx = L.width > 0 ? (W - 2 * pad) / L.width : 1;
+    this.ky = Math.min(48 * this.dpr, (H - 2 * pad - 24 * this.dpr) / levels);
+    this.tx = pad; this.ty = pad + 22 * this.dpr - L.minDepth * this.ky;
+  }
+  // Device-pixel position of a node.
+  px(id) { return this.tx + this.store.lx[id] * this.kx; }
+  py(id) { return this.ty + this.store.depth[id] * this.ky; }
+  // Radius of a node with fewer than three visits at this zoom (0: one pixel).
+  radius0() {
+    const zoom = Math.max(1, Math.min(3, this.kx / (6 * this.dpr)));
+    return zoom < 2 ? 0 : Math.min(9 * this.dpr, Math.floor(Math.log2(2) * 0.7 * zoom * this.dpr));
+  }
+  radius(id) {
+    const v = this.store.visits[id];
+    const zoom = Math.max(1, Math.min(3, this.kx / (6 * this.dpr)));
+    return v < 3 && zoom < 2 ? 0 : Math.min(9 * this.dpr, Math.floor(Math.log2(v) * 0.7 * zoom * this.dpr));
+  }
+
+  draw() {
+    const t0 = performance.now();
+    const W = this.canvas.width, H = this.canvas.height;
+    if (!this.img || this.img.width !== W || this.img.height !== H) {
+      this.img = this.ctx.createImageData(W, H);
+      this.buf = new Uint32Array(this.img.data.buffer);
+    }
+    const buf = this.buf;
+    const T = [performance.now()];
+    buf.fill(BG);
+    const s = this.store;
+    const L = s.count ? this.ensureLayout() : null;
+    if (L && L.nodes) {
+      const order = L.order, lx = s.lx, depth = s.depth, par = s.parent;
+      const vmin = s.vmin, span = s.vmax > s.vmin ? s.vmax - s.vmin : 1;
+      const inRoot = this.rootMembership(L);
+      // edges as elbows: parent down to mid-level, one bar across its children, a stub down
+      // to each child; a fan of k children costs about k * ky/2 + its width in pixels
+      const half = this.ky / 2;
+      for (let k = 0; k < L.nodes; k++) {
+        const id = order[k];
+        const f = s.first[id];
+        if (f === NONE) continue;
+        const col = inRoot && !inRoot[id] ? EDGE_DIM : EDGE;
+        const x0 = this.tx + lx[id] * this.kx, y0 = this.ty + depth[id] * this.ky, ym = y0 + half;
+        vline(buf, W, H, x0, y0, ym, col);
+        const xf = this.tx + lx[f] * this.kx, xl = this.tx + lx[s.last[id]] * this.kx;
+        hline(buf, W, H, Math.min(xf, x0), Math.max(xl, x0), ym, col);
+        if (this.kx >= 0.5) {
+          for (let c = f; c !== NONE; c = s.next[c]) vline(buf, W, H, this.tx + lx[c] * this.kx, ym, ym + half, inRoot && !inRoot[c] ? EDGE_DIM : EDGE);
+        } else if (xl - xf < 1) {
+          vline(buf, W, H, xf, ym, ym + half, col);
+        } else {
+          // sub-pixel spacing: the children's stubs merge into one band
+          fill(buf, W, H, xf, ym, xl, ym + half, col);
+        }
+      }
+      T.push(performance.now());
+      // nodes: small first, then the big ones on top
+      const big = [];
+      const visits = s.visits, value = s.value, tx = this.tx, ty = this.ty, kx = this.kx, ky = this.ky;
+      const lut = LUT, lutDim = LUT_DIM, scale = 255 / span;
+      const rsmall = this.radius0();
+      for (let k = 0; k < L.nodes; k++) {
+        const id = order[k];
+        const x = tx + lx[id] * kx, y = ty + depth[id] * ky;
+        if (x < -10 || y < -10 || x > W + 10 || y > H + 10) continue;
+        const v = visits[id];
+        if (v >= 3 || rsmall > 0) { big.push(id); continue; }
+        let c = v ? ((value[id] - vmin) * scale) | 0 : 0;
+        c = c < 0 ? 0 : c > 255 ? 255 : c;
+        const xi = x | 0, yi = y | 0;
+        if (xi >= 0 && yi >= 0 && xi < W && yi < H) buf[yi * W + xi] = inRoot !== null && !inRoot[id] ? lutDim[c] : lut[c];
+      }
+      for (const id of big) {
+        const r = this.radius(id);
+        if (r >= 2) continue;
+        const c = Math.max(0, Math.min(255, Math.round((value[id] - vmin) * scale)));
+        dot(buf, W, H, this.px(id), this.py(id), r, (inRoot && !inRoot[id] ? LUT_DIM : LUT)[c]);
+      }
+      for (let k = big.length - 1; k >= 0; k--) if (this.radius(big[k]) < 2) big[k] = big[big.length - 1], big.pop();
+      big.sort((a, b) => s.visits[a] - s.visits[b]);
+      for (const id of big) {
+        const c = Math.round(((s.value[id] - vmin) / span) * 255);
+        disc(buf, W, H, this.px(id), this.py(id), this.radius(id), (inRoot && !inRoot[id] ? LUT_DIM : LUT)[Math.max(0, Math.min(255, c))]);
+      }
+    }
+    T.push(performance.now());
+    this.ctx.putImageData(this.img, 0, 0);
+    T.push(performance.now());
+    if (L && L.nodes) this.drawOverlays(L);
+    else this.drawEmpty();
+    T.push(performance.now());
+    this.sect = T.map((t, k) => (k ? t - T[k - 1] : 0)).slice(1);
+    this.stats.drawMs = performance.now() - t0;
+    this.stats.frames++;
+    if (this.onDrawn) this.onDrawn();
+  }
+
+  // Nodes inside the current search root's subtree (for dimming the rest in "whole tree").
+  rootMembership(L) {
+    const s = this.store;
+    if (this.scope !== 'all' || !s.has(s.root) || s.root === L.top) return null;
+    if (!this.memb || this.memb.key !== this.layKey) {
+      const m = new Uint8Array(s.maxId + 1);
+      const stack = [s.root];
+      while (stack.length) {
+        const id = stack.pop(); m[id] = 1;
+        for (let c = s.first[id]; c !== NONE; c = s.next[c]) stack.push(c);
+      }
+      this.memb = { key: this.layKey, m };
+    }
+    return this.memb.m;
+  }
+
+  drawEmpty() {
+    const ctx = this.ctx;
+    ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
+    ctx.fillStyle = '#8a94a3'; ctx.font = '12px "DejaVu Sans", sans-serif'; ctx.textAlign = 'center';
+    ctx.fillText('No search tree yet: run or step a search method.', this.w / 2, this.h / 2);
+    ctx.textAlign = 'left';
+  }
+
+  drawOverlays() {
+    const ctx = this.ctx, s = this.store, d = this.dpr;
+    ctx.setTransform(1, 0, 0, 1, 0, 0);
+    const P = (id) => [this.px(id), this.py(id)];
+    const polyline = (ids, colour, width) => {
+      const pts = ids.filter((id) => s.has(id) && s.inScope[id]);
+      if (pts.length < 1) return;
+      ctx.beginPath();
+      pts.forEach((id, k) => { const [x, y] = P(id); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+      ctx.strokeStyle = colour; ctx.lineWidth = width * d; ctx.lineJoin = 'round'; ctx.stroke();
+    };
+    const ring = (id, colour, extra = 3, width = 2) => {
+      if (!s.has(id) || !s.inScope[id]) return;
+      const [x, y] = P(id);
+      ctx.beginPath(); ctx.arc(x, y, this.radius(id) + extra * d, 0, Math.PI * 2);
+      ctx.strokeStyle = colour; ctx.lineWidth = width * d; ctx.stroke();
+    };
+    const label = (id, text, colour, dy = -8) => {
+      if (!s.has(id) || !s.inScope[id]) return;
+      const [x, y] = P(id);
+      ctx.font = `${10 * d}px "DejaVu Sans", sans-serif`;
+      const w = ctx.measureText(text).width + 6 * d;
+      ctx.fillStyle = 'rgba(255,255,255,0.9)';
+      ctx.fillRect(x + 5 * d, y + dy * d - 10 * d, w, 13 * d);
+      ctx.fillStyle = colour; ctx.fillText(text, x + 8 * d, y + dy * d);
+    };
+    // committed path (tree root to the search root)
+    if (this.scope === 'all' && s.has(s.root) && s.root !== s.treeRoot) polyline(s.pathFromRoot(s.root), '#263238', 2.5);
+    if (s.masterBranch.length) polyline(s.masterBranch, 'rgba(239,108,0,0.85)', 3);
+    const h = this.hl;
+    if (h.select && h.select.path) {
+      polyline(h.select.path, 'rgba(36,99,214,0.9)', 3);
+      if (h.select.path.length <= 14) {
+        h.select.path.slice(1).forEach((id, k) => {
+          const u = h.select.ucb[k];
+          label(id, `UCB ${Number.isFinite(u) ? u.toFixed(3) : '∞'}`, '#1b50b3');
+        });
+      }
+    }
+    if (h.expanded !== undefined && h.expanded !== NONE) { ring(h.expanded, '#2e7d32', 4, 2.5); label(h.expanded, 'new', '#2e7d32', 14); }
+    if (h.rollout !== undefined && h.rollout !== NONE) ring(h.rollout, '#7b1fa2', 6, 1.5);
+    if (h.backup && h.backup.path) {
+      polyline(h.backup.path, 'rgba(198,40,40,0.75)', 2.5);
+      if (h.backup.path.length <= 14) {
+        h.backup.path.forEach((id, k) => {
+          const old = h.backup.old ? h.backup.old[k] : undefined;
+          const nv = h.backup.values[k];
+          label(id, old === undefined || old === null ? `→ ${fmt(nv)}` : `${fmt(old)} → ${fmt(nv)}`, '#b71c1c', 16);
+        });
+      }
+    }
+    ring(s.root, '#111', 4, 2);
+    if (this.selected !== NONE) {
+      polyline(s.pathFromRoot(this.selected, this.topNode()), 'rgba(173,20,87,0.8)', 2);
+      ring(this.selected, '#ad1457', 5, 2.5);
+    }
+    if (this.hover !== NONE && s.has(this.hover) && s.inScope[this.hover]) {
+      const n = s.node(this.hover);
+      label(this.hover, `#${n.id}  n=${n.visits}  v=${fmt(n.value)}  d=${n.depth}  ${n.support}`, '#111', -12);
+    }
+  }
+
+  // Nearest node to a CSS-pixel point, within 10 px.
+  pick(cx, cy) {
+    if (!this.lay) return NONE;
+    const x = cx * this.dpr, y = cy * this.dpr, s = this.store;
+    let best = NONE, bd = (10 * this.dpr) ** 2;
+    const o = this.lay.order;
+    for (let k = 0; k < this.lay.nodes; k++) {
+      const id = o[k];
+      const dx = this.tx + s.lx[id] * this.kx - x, dy = this.ty + s.depth[id] * this.ky - y;
+      const dd = dx * dx + dy * dy - this.radius(id) ** 2;
+      if (dd < bd) { bd = dd; best = id; }
+    }
+    return best;
+  }
+
+  bindInput() {
+    const c = this.canvas;
+    let drag = null;
+    c.addEventListener('wheel', (e) => {
+      e.preventDefault();
+      const f = Math.exp(-e.deltaY * 0.0015);
+      const x = e.offsetX * this.dpr, y = e.offsetY * this.dpr;
+      this.autoFit = false;
+      this.tx = x - (x - this.tx) * f; this.kx *= f;
+      if (!e.shiftKey) { this.ty = y - (y - this.ty) * f; this.ky *= f; }
+      this.invalidate();
+    }, { passive: false });
+    c.addEventListener('pointerdown', (e) => { drag = { x: e.offsetX, y: e.offsetY, moved: false }; c.setPointerCapture(e.pointerId); });
+    c.addEventListener('pointermove', (e) => {
+      if (drag) {
+        const dx = e.offsetX - drag.x, dy = e.offsetY - drag.y;
+        if (Math.abs(dx) + Math.abs(dy) > 3) drag.moved = true;
+        if (drag.moved) {
+          this.autoFit = false;
+          this.tx += dx * this.dpr; this.ty += dy * this.dpr;
+          drag.x = e.offsetX; drag.y = e.offsetY;
+          this.invalidate();
+        }
+        return;
+      }
+      const id = this.pick(e.offsetX, e.offsetY);
+      if (id !== this.hover) { this.hover = id; this.invalidate(); }
+    });
+    c.addEventListener('pointerup', (e) => {
+      if (drag && !drag.moved) {
+        const id = this.pick(e.offsetX, e.offsetY);
+        this.selected = id;
+        if (this.onSelect) this.onSelect(id);
+        this.invalidate();
+      }
+      drag = null;
+    });
+    c.addEventListener('pointerleave', () => { if (this.hover !== NONE) { this.hover = NONE; this.invalidate(); } });
+    c.addEventListener('dblclick', () => this.fit());
+  }
+}
+
+function fmt(v) { return v === undefined || v === null ? '—' : Number(v).toFixed(3); }
+
+// Pixel-buffer primitives (device pixels, opaque colours as 0xAABBGGRR).
+function dot(buf, W, H, x, y, r, col) {
+  const xi = x | 0, yi = y | 0;
+  if (r <= 0) { if (xi >= 0 && yi >= 0 && xi < W && yi < H) buf[yi * W + xi] = col; return; }
+  for (let yy = Math.max(0, yi - r); yy <= Math.min(H - 1, yi + r); yy++)
+    for (let xx = Math.max(0, xi - r); xx <= Math.min(W - 1, xi + r); xx++) buf[yy * W + xx] = col;
+}
+function disc(buf, W, H, x, y, r, col) {
+  const xi = Math.round(x), yi = Math.round(y), rr = r * r + r;
+  const dark = ((col & 0xfefefe) >> 1) | (255 << 24);
+  for (let dy = -r - 1; dy <= r + 1; dy++) {
+    const yy = yi + dy; if (yy < 0 || yy >= H) continue;
+    for (let dx = -r - 1; dx <= r + 1; dx++) {
+      const xx = xi + dx; if (xx < 0 || xx >= W) continue;
+      const d2 = dx * dx + dy * dy;
+      if (d2 <= rr) buf[yy * W + xx] = col;
+      else if (d2 <= (r + 1) * (r + 1) + r + 1) buf[yy * W + xx] = dark;
+    }
+  }
+}
+function vline(buf, W, H, x, y0, y1, col) {
+  const xi = x | 0;
+  if (xi < 0 || xi >= W) return;
+  const a = Math.max(0, y0 | 0), b = Math.min(H - 1, y1 | 0);
+  for (let y = a; y <= b; y++) buf[y * W + xi] = col;
+}
+function hline(buf, W, H, x0, x1, y, col) {
+  const yi = y | 0;
+  if (yi < 0 || yi >= H) return;
+  const a = Math.max(0, x0 | 0), b = Math.min(W - 1, x1 | 0);
+  if (a <= b) buf.fill(col, yi * W + a, yi * W + b + 1);
+}
+function fill(buf, W, H, x0, y0, x1, y1, col) {
+  const a = Math.max(0, y0 | 0), b = Math.min(H - 1, y1 | 0);
+  for (let y = a; y <= b; y++) hline(buf, W, H, x0, x1, y, col);
+}
+function line(buf, W, H, x0, y0, x1, y1, col) {
+  if ((x0 < 0 && x1 < 0) || (y0 < 0 && y1 < 0) || (x0 >= W && x1 >= W) || (y0 >= H && y1 >= H)) return;
+  // Liang-Barsky clip to the buffer, so a zoomed-in edge costs only its visible pixels
+  let t0 = 0, t1 = 1;
+  const ddx = x1 - x0, ddy = y1 - y0;
+  const clip = (p, q) => {
+    if (p === 0) return q >= 0;
+    const r = q / p;
+    if (p < 0) { if (r > t1) return false; if (r > t0) t0 = r; } else { if (r < t0) return false; if (r < t1) t1 = r; }
+    return true;
+  };
+  if (!clip(-ddx, x0) || !clip(ddx, W - 1 - x0) || !clip(-ddy, y0) || !clip(ddy, H - 1 - y0)) return;
+  let xa = (x0 + t0 * ddx) | 0, ya = (y0 + t0 * ddy) | 0;
+  const xb = (x0 + t1 * ddx) | 0, yb = (y0 + t1 * ddy) | 0;
+  const dx = Math.abs(xb - xa), dy = -Math.abs(yb - ya);
+  const sx = xa < xb ? 1 : -1, sy = ya < yb ? 1 : -1;
+  let err = dx + dy;
+  for (;;) {
+    if (xa >= 0 && ya >= 0 && xa < W && ya < H) buf[ya * W + xa] = col;
+    if (xa === xb && ya === yb) break;
+    const e2 = 2 * err;
+    if (e2 >= dy) { err += dy; xa += sx; }
+    if (e2 <= dx) { err += dx; ya += sy; }
+  }
+}

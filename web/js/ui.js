@@ -1,0 +1,28 @@
+// Small DOM helpers shared by the panels: element lookup, the toast, number formatting.
+export const $ = (sel, root = document) => root.querySelector(sel);
+export const $$ = (sel, root = document) => [...root.querySelectorAll(sel)];
+
+let toastTimer = null;
+// A short message over the map: kind 'error' (red), 'ok' (green) or 'info'.
+export function toast(text, kind = 'info', ms) {
+  const el = $('#toast');
+  el.textContent = text;
+  el.className = 'toast ' + kind;
+  el.hidden = false;
+  clearTimeout(toastTimer);
+  toastTimer = setTimeout(() => { el.hidden = true; }, ms || (kind === 'error' ? 7000 : 3500));
+}
+
+export const fmt = (v, d = 3) => (v === null || v === undefined || !Number.isFinite(Number(v)) ? '—' : Number(v).toFixed(d));
+export function fmtCount(n) {
+  if (n === null || n === undefined) return '—';
+  return n >= 1e6 ? (n / 1e6).toFixed(2) + 'M' : n >= 1e4 ? (n / 1e3).toFixed(1) + 'k' : String(n);
+}
+export function download(name, text) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 0);
+}
