@@ -10,6 +10,9 @@ namespace hexplan {
 namespace {
 // The exhaustive foothold search covers at most this many combinations (MODEL.md §7).
 constexpr long kExhaustiveCombinations = 64;
+// A COG this close to the reduced polygon's boundary counts as on it (m): a body that moved
+// exactly AA ends there, and rounding must not decide whether it may stand.
+constexpr double kMarginTolerance = 1e-9;
 }  // namespace
 
 TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params,
@@ -25,6 +28,17 @@ TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, con
   for (int i = 0; i < kLegs; ++i) {
     sector_[i] = robot.workspace(i, Vec2::Zero(), yaw_);
     nominal_offset_[i] = robot.nominal_foothold(i, Vec2::Zero(), yaw_);
+  }
+  // A foot in its sector is seen from the body centre within +-delta of its hip bearing
+  // (largest at the outer radius and the sector's edge). When neighbouring bearings are
+  // more than 2 delta apart, the feet on the ground are always in leg order around the COG.
+  const RobotGeometry& g = robot.geometry();
+  const double h = g.workspace_half_angle_deg * M_PI / 180.0, c = g.body_radius + g.coxa;
+  const double delta = std::atan2(g.workspace_r_max * std::sin(h), c + g.workspace_r_max * std::cos(h));
+  feet_in_angular_order_ = c + g.workspace_r_max * std::cos(h) > 0;
+  for (int i = 0; i < kLegs; ++i) {
+    const double gap = std::remainder(robot.hip_bearing((i + 1) % kLegs) - robot.hip_bearing(i), 2 * M_PI);
+    feet_in_angular_order_ = feet_in_angular_order_ && gap > 2 * delta;
   }
 }
 
@@ -63,7 +77,7 @@ double TransitionModel::support_margin(const HexState& x, LegMask legs, const Ve
   int n = 0;
   for (int i = 0; i < kLegs; ++i)
     if (has_leg(legs, i) && x.foot[i] != kNoFoothold) pts[n++] = terrain_.foothold(x.foot[i]);
-  return stability_margin(convex_hull(pts.data(), n), at);
+  return hull_margin(pts.data(), n, at);
 }
 
 void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOption>& out,
@@ -73,9 +87,107 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
   std::array<double, kLegs> km;
   kinematic_margins(x, km);
   const Vec2 md = motion_direction(x.body);
-  std::array<Vec2, kLegs> pts;
+  // The lines through every ordered pair of ground feet, once per state: the COG's signed
+  // distance to each (d), its rate of change along MD (rate), and the feet strictly to its
+  // right. A pair is an edge of the support polygon of s exactly when both feet are in s
+  // and no foot of s lies to its right; SM_s and AA_s follow without building hulls.
+  constexpr double kOnLine = 1e-9;  // m
+  std::array<std::array<double, kLegs>, kLegs> d, rate;
+  std::array<std::array<LegMask, kLegs>, kLegs> right{};
+  std::array<Vec2, kLegs> p;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(ground, i)) p[i] = terrain_.foothold(x.foot[i]);
+  for (int i = 0; i < kLegs; ++i) {
+    if (!has_leg(ground, i)) continue;
+    for (int j = i + 1; j < kLegs; ++j) {
+      if (!has_leg(ground, j)) continue;
+      const Vec2 e = p[j] - p[i];
+      const double inv_len = 1.0 / e.norm();
+      d[i][j] = cross(e, x.body - p[i]) * inv_len;
+      d[j][i] = -d[i][j];
+      rate[i][j] = cross(e, md) * inv_len;
+      rate[j][i] = -rate[i][j];
+      LegMask r = 0, l = 0;
+      for (int k = 0; k < kLegs; ++k) {
+        if (k == i || k == j || !has_leg(ground, k)) continue;
+        const double side = cross(e, p[k] - p[i]) * inv_len;
+        if (side < -kOnLine) r |= leg_bit(k);
+        if (side > kOnLine) l |= leg_bit(k);
+      }
+      right[i][j] = r;
+      right[j][i] = l;
+    }
+  }
+  const double bm = params_.bm_min;
   for (LegMask s : support_state_table()) {
     if (s & ~ground) continue;  // every support leg must stand on the ground now
+    double sm = std::numeric_limits<double>::infinity();
+    double aa = std::numeric_limits<double>::infinity();
+    double ms = std::numeric_limits<double>::infinity();
+    std::array<int, kLegs> ring;  // the support legs in leg order
+    int m = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(s, i)) {
+        ring[m++] = i;
+        ms = std::min(ms, km[i]);
+      }
+    bool general = !feet_in_angular_order_;
+    if (!general) {
+      // Feet in leg order around the COG: it is strictly inside the polygon exactly when
+      // every angular gap is below pi, i.e. every consecutive pair has d > 0.
+      bool inside = true;
+      for (int k = 0; k < m && inside; ++k) inside = d[ring[k]][ring[(k + 1) % m]] > 0;
+      if (!inside) {
+        if (bm > 0) continue;  // SM <= 0 < BM_min
+        general = true;        // BM_min = 0: the boundary case needs the exact margin
+      } else {
+        for (bool removed = true; removed && m > 3;) {  // drop reflex vertices
+          removed = false;
+          for (int k = 0; k < m; ++k) {
+            const int a = ring[(k + m - 1) % m], b = ring[k], c = ring[(k + 1) % m];
+            if (!has_leg(right[a][c], b)) {
+              for (int j = k; j + 1 < m; ++j) ring[j] = ring[j + 1];
+              --m;
+              removed = true;
+              break;
+            }
+          }
+        }
+        for (int k = 0; k < m; ++k) {
+          const int i = ring[k], j = ring[(k + 1) % m];
+          sm = std::min(sm, d[i][j]);
+          if (rate[i][j] < 0) aa = std::min(aa, (d[i][j] - bm) / -rate[i][j]);
+        }
+      }
+    }
+    if (general) {
+      // A pair is an edge exactly when no support foot lies strictly to its right.
+      for (int i = 0; i < kLegs; ++i) {
+        if (!has_leg(s, i)) continue;
+        for (int j = 0; j < kLegs; ++j) {
+          if (j == i || !has_leg(s, j) || (right[i][j] & s)) continue;
+          sm = std::min(sm, d[i][j]);
+          if (rate[i][j] < 0) aa = std::min(aa, (d[i][j] - bm) / -rate[i][j]);
+        }
+      }
+    }
+    if (!(sm >= bm - kMarginTolerance)) continue;
+    ms = std::max(0.0, std::min(ms, aa));
+    if (loop_rule && s == x.support && ms < params_.progress_eps) continue;
+    out.push_back({s, ms, sm});
+  }
+}
+
+void TransitionModel::feasible_supports_reference(const HexState& x, std::vector<SupportOption>& out,
+                                                  bool loop_rule) const {
+  out.clear();
+  const LegMask ground = x.contact();
+  std::array<double, kLegs> km;
+  kinematic_margins(x, km);
+  const Vec2 md = motion_direction(x.body);
+  for (LegMask s : support_state_table()) {
+    if (s & ~ground) continue;
+    std::array<Vec2, kLegs> pts;
     int n = 0;
     double ms = std::numeric_limits<double>::infinity();
     for (int i = 0; i < kLegs; ++i)
@@ -85,7 +197,7 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
       }
     const ConvexPolygon hull = convex_hull(pts.data(), n);
     const double sm = stability_margin(hull, x.body);
-    if (!(sm >= params_.bm_min)) continue;
+    if (!(sm >= params_.bm_min - kMarginTolerance)) continue;
     ms = std::max(0.0, std::min(ms, advance_amount(hull, x.body, md, params_.bm_min)));
     if (loop_rule && s == x.support && ms < params_.progress_eps) continue;
     out.push_back({s, ms, sm});
@@ -166,24 +278,30 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   int n_best = 0;
   count = std::clamp(count, 1, 8);
   std::array<int, kLegs> pick{};
-  std::array<Vec2, kLegs> pts;
-  int n_fixed = 0;
+  std::array<Vec2, kLegs> by_leg, pts;  // ground feet after landing, by leg and in leg order
+  LegMask down = s;
   for (int i = 0; i < kLegs; ++i)
-    if (has_leg(s, i)) pts[n_fixed++] = terrain_.foothold(x.foot[i]);
+    if (has_leg(s, i)) by_leg[i] = terrain_.foothold(x.foot[i]);
+  for (int k = 0; k < n_swing; ++k) down |= leg_bit(swing[k]);
   while (true) {
     bool distinct = true;
     double km_sum = 0;
-    int n = n_fixed;
     HexState cand_state = next;
     for (int k = 0; k < n_swing && distinct; ++k) {
       const Candidate& c = scratch_candidates_[swing[k]][pick[k]];
       for (int j = 0; j < k; ++j) distinct = distinct && scratch_candidates_[swing[j]][pick[j]].id != c.id;
       km_sum += c.km;
-      pts[n++] = terrain_.foothold(c.id);
+      by_leg[swing[k]] = terrain_.foothold(c.id);
       cand_state.foot[swing[k]] = c.id;
     }
     if (distinct) {
-      const double sm = stability_margin(convex_hull(pts.data(), n), next.body);
+      int n = 0;
+      for (int i = 0; i < kLegs; ++i)
+        if (has_leg(down, i)) pts[n++] = by_leg[i];
+      // The COG is inside the support polygon (SM_s >= BM_min at the new pose), so with the
+      // feet in leg order around it the star-shaped pass applies.
+      const double sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body)
+                                               : hull_margin(pts.data(), n, next.body);
       const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
       const double score = params_.w_km * mean_km + params_.w_sm * sm;
       cand_state.margin = sm;
@@ -275,30 +393,95 @@ bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
   return false;
 }
 
+bool TransitionModel::evaluate_support(const HexState& x, LegMask s, const std::array<double, kLegs>& km,
+                                       const Vec2& md, bool loop_rule, SupportOption& out) const {
+  if (s & ~x.contact()) return false;
+  const double bm = params_.bm_min;
+  std::array<Vec2, kLegs> p;
+  int m = 0;
+  double ms = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(s, i)) {
+      p[m++] = terrain_.foothold(x.foot[i]);
+      ms = std::min(ms, km[i]);
+    }
+  double sm = std::numeric_limits<double>::infinity();
+  double aa = std::numeric_limits<double>::infinity();
+  bool general = !feet_in_angular_order_;
+  if (!general) {
+    bool inside = true;  // feet in leg order around the COG: every angular gap below pi
+    for (int k = 0; k < m && inside; ++k) inside = cross(p[k] - x.body, p[(k + 1) % m] - x.body) > 0;
+    if (!inside) {
+      if (bm > 0) return false;
+      general = true;
+    } else {
+      constexpr double kOnLine = 1e-9;  // m, as in feasible_supports
+      for (bool removed = true; removed && m > 3;) {  // drop reflex vertices
+        removed = false;
+        for (int k = 0; k < m; ++k) {
+          const Vec2 &a = p[(k + m - 1) % m], &b = p[k], &c = p[(k + 1) % m];
+          const Vec2 e = c - a;
+          if (cross(e, b - a) / e.norm() >= -kOnLine) {
+            for (int j = k; j + 1 < m; ++j) p[j] = p[j + 1];
+            --m;
+            removed = true;
+            break;
+          }
+        }
+      }
+      for (int k = 0; k < m; ++k) {
+        const Vec2 e = p[(k + 1) % m] - p[k];
+        const double inv_len = 1.0 / e.norm();
+        const double d = cross(e, x.body - p[k]) * inv_len, rate = cross(e, md) * inv_len;
+        sm = std::min(sm, d);
+        if (rate < 0) aa = std::min(aa, (d - bm) / -rate);
+      }
+    }
+  }
+  if (general) {
+    const ConvexPolygon hull = convex_hull(p.data(), m);
+    sm = stability_margin(hull, x.body);
+    aa = advance_amount(hull, x.body, md, bm);
+  }
+  if (!(sm >= bm - kMarginTolerance)) return false;
+  ms = std::max(0.0, std::min(ms, aa));
+  if (loop_rule && s == x.support && ms < params_.progress_eps) return false;
+  out = {s, ms, sm};
+  return true;
+}
+
 bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) const {
-  auto& options = scratch_options_;
-  feasible_supports(x, options);
-  // Slots (option, step, combination): rejection keeps the draw uniform over the valid
-  // actions without building the whole action space.
+  // Slots (support state, step, combination) over the whole table: rejection sampling
+  // keeps the draw uniform over the valid actions while evaluating only the support
+  // states it draws (each at most once).
+  const LegMask ground = x.contact();
   const int per = params_.footholds_per_action;
   std::vector<std::uint32_t>& slots = slot_buffer_;
   slots.clear();
-  std::array<double, 3> steps;
-  for (std::uint32_t k = 0; k < options.size(); ++k) {
-    const int n = step_options(options[k].max_step, steps);
-    for (int j = 0; j < n; ++j)
-      for (int c = 0; c < per; ++c) slots.push_back(k << 8 | static_cast<std::uint32_t>(j) << 4 | static_cast<std::uint32_t>(c));
+  const auto& table = support_state_table();
+  for (std::uint32_t k = 0; k < table.size(); ++k) {
+    if (table[k] & ~ground) continue;
+    for (std::uint32_t j = 0; j < 3; ++j)
+      for (std::uint32_t c = 0; c < static_cast<std::uint32_t>(per); ++c) slots.push_back(k << 8 | j << 4 | c);
   }
+  std::array<double, kLegs> km;
+  kinematic_margins(x, km);
+  const Vec2 md = motion_direction(x.body);
+  std::array<std::int8_t, kSupportStateCount> known{};  // 0 unknown, 1 feasible, -1 not
+  std::array<SupportOption, kSupportStateCount> option;
+  std::array<double, 3> steps;
   auto& landed = scratch_states_;
   while (!slots.empty()) {
     const std::uint32_t pick = rng.below(static_cast<std::uint32_t>(slots.size()));
     const std::uint32_t slot = slots[pick];
-    const SupportOption& opt = options[slot >> 8];
-    step_options(opt.max_step, steps);
-    const std::size_t combo = slot & 0xF;
-    landed.clear();
-    if (land(x, opt, steps[(slot >> 4) & 0xF], per, landed) && combo < landed.size() &&
-        !is_null(x, landed[combo])) {
+    const std::uint32_t k = slot >> 8, j = (slot >> 4) & 0xF, combo = slot & 0xF;
+    if (!known[k]) known[k] = evaluate_support(x, table[k], km, md, true, option[k]) ? 1 : -1;
+    bool taken = false;
+    if (known[k] > 0 && j < static_cast<std::uint32_t>(step_options(option[k].max_step, steps))) {
+      landed.clear();
+      taken = land(x, option[k], steps[j], per, landed) && combo < landed.size() && !is_null(x, landed[combo]);
+    }
+    if (taken) {
       next = landed[combo];
       return true;
     }
@@ -320,7 +503,7 @@ std::string TransitionModel::scheduled_step(const HexState& x, LegMask support, 
   SupportOption opt;
   opt.support = support;
   opt.cog_margin = stability_margin(hull, x.body);
-  if (!(opt.cog_margin >= params_.bm_min)) {
+  if (!(opt.cog_margin >= params_.bm_min - kMarginTolerance)) {
     std::ostringstream msg;
     msg << "support state " << support_state_string(support) << " leaves the COG a stability margin of "
         << opt.cog_margin << " m < BM_min " << params_.bm_min << " m";

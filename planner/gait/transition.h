@@ -71,6 +71,9 @@ public:
   // Feasible support states (§6.1) in Table I order. `loop_rule` drops the support state
   // that reached x unless it moves the body by >= progress_eps.
   void feasible_supports(const HexState& x, std::vector<SupportOption>& out, bool loop_rule = true) const;
+  // The same, computed the plain way (a convex hull per support state): the reference the
+  // tests hold the fast path to.
+  void feasible_supports_reference(const HexState& x, std::vector<SupportOption>& out, bool loop_rule = true) const;
   // The step lengths of the MCTS action space for MS: {MS/3, 2MS/3, MS}, or {0} when MS = 0.
   static int step_options(double max_step, std::array<double, 3>& steps);
 
@@ -107,6 +110,9 @@ private:
     double nominal;  // distance to the nominal foothold, m (tie-break)
   };
   void kinematic_margins(const HexState& x, std::array<double, kLegs>& km) const;
+  // Feasibility, SM_s and MS_s of one support state (the rules of feasible_supports).
+  bool evaluate_support(const HexState& x, LegMask s, const std::array<double, kLegs>& km, const Vec2& md,
+                        bool loop_rule, SupportOption& out) const;
   double support_margin(const HexState& x, LegMask legs, const Vec2& at) const;
 
   const Robot& robot_;
@@ -118,6 +124,7 @@ private:
   double goal_distance_;
   std::array<AnnularSector, kLegs> sector_;  // workspaces at body = origin
   std::array<Vec2, kLegs> nominal_offset_;   // nominal footholds relative to the body
+  bool feet_in_angular_order_ = false;       // see the constructor
   // Scratch buffers for the hot path (the model is used by one thread at a time).
   mutable std::vector<SupportOption> scratch_options_;
   mutable std::vector<HexState> scratch_states_;

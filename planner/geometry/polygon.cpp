@@ -96,6 +96,50 @@ double stability_margin(const ConvexPolygon& poly, const Vec2& p) {
   return sm;
 }
 
+double hull_margin(const Vec2* pts, int n, const Vec2& p) {
+  constexpr double kOnLine = 1e-9;  // m: a point this close to a line counts as on it
+  double sm = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      if (a == b) continue;
+      const Vec2 e = pts[b] - pts[a];
+      if (e.squaredNorm() == 0) continue;  // coincident points add no edge
+      const double inv_len = 1.0 / e.norm();
+      bool edge = true;
+      for (int c = 0; c < n && edge; ++c)
+        edge = c == a || c == b || cross(e, pts[c] - pts[a]) * inv_len >= -kOnLine;
+      if (edge) sm = std::min(sm, cross(e, p - pts[a]) * inv_len);
+    }
+  return n < 2 ? -std::numeric_limits<double>::infinity() : sm;
+}
+
+double star_hull_margin(const Vec2* pts, int n, const Vec2& p) {
+  std::array<int, ConvexPolygon::kCapacity> idx;
+  for (int i = 0; i < n; ++i) idx[i] = i;
+  int m = n;
+  for (bool removed = true; removed && m > 3;) {
+    removed = false;
+    for (int k = 0; k < m; ++k) {
+      const Vec2& a = pts[idx[(k + m - 1) % m]];
+      const Vec2& b = pts[idx[k]];
+      const Vec2& c = pts[idx[(k + 1) % m]];
+      if (cross(b - a, c - b) <= 0) {  // not a left turn: b is inside the hull or on an edge
+        for (int j = k; j + 1 < m; ++j) idx[j] = idx[j + 1];
+        --m;
+        removed = true;
+        break;
+      }
+    }
+  }
+  double sm = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < m; ++k) {
+    const Vec2& a = pts[idx[k]];
+    const Vec2 e = pts[idx[(k + 1) % m]] - a;
+    sm = std::min(sm, cross(e, p - a) / e.norm());
+  }
+  return sm;
+}
+
 double advance_amount(const ConvexPolygon& poly, const Vec2& p, const Vec2& dir, double margin) {
   if (poly.degenerate()) return 0.0;
   const int n = poly.size();
@@ -106,10 +150,10 @@ double advance_amount(const ConvexPolygon& poly, const Vec2& p, const Vec2& dir,
     const double len = e.norm();
     const double dist = cross(e, p - a) / len;  // signed distance to this edge's line
     const double rate = cross(e, dir) / len;    // its change per metre along dir
-    if (dist < margin) return 0.0;
+    if (dist < margin - 1e-9) return 0.0;  // outside the reduced polygon (beyond rounding)
     if (rate < 0) t_max = std::min(t_max, (dist - margin) / -rate);
   }
-  return t_max;
+  return std::max(0.0, t_max);
 }
 
 ConvexPolygon inward_offset(const ConvexPolygon& poly, double d) {

@@ -47,6 +47,17 @@ Vec2 polygon_centroid(const ConvexPolygon& poly);
 // distance from p to it, so it never exceeds zero.
 double stability_margin(const ConvexPolygon& poly, const Vec2& p);
 
+// The stability margin of p in the convex hull of n <= 6 points, without building the
+// hull: the minimum signed distance to the lines through the hull's edges (point pairs with
+// no point strictly to their right). Equals stability_margin(convex_hull(...), p) whenever
+// the hull bounds a region; <= 0 for collinear points.
+double hull_margin(const Vec2* pts, int n, const Vec2& p);
+
+// The same for n <= 6 points given in counter-clockwise angular order around p, with p
+// strictly inside their hull (the star-shaped case: reflex vertices are dropped in one
+// Graham-style pass). Identical to stability_margin(convex_hull(...), p) there.
+double star_hull_margin(const Vec2* pts, int n, const Vec2& p);
+
 // Advance amount AA: the largest t >= 0 such that p + t * dir keeps a stability margin of
 // at least `margin` (i.e. stays in the reduced polygon). dir is a unit vector. Returns 0
 // when p is already outside the reduced polygon, +infinity when nothing bounds the motion.

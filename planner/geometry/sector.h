@@ -17,6 +17,7 @@ struct AnnularSector {
   double r_max = 0;       // m
   double half_angle = 0;  // rad
   Vec2 ray_lo = Vec2::UnitX(), ray_hi = Vec2::UnitX();  // unit bounding rays (derived)
+  Vec2 box_lo = Vec2::Zero(), box_hi = Vec2::Zero();    // bounds relative to the apex (derived)
 
   // The same sector with its apex moved by d (the body translated by d).
   AnnularSector translated(const Vec2& d) const {
@@ -34,7 +35,7 @@ struct AnnularSector {
   double exit_distance(const Vec2& p, const Vec2& dir, double tol = 1e-9) const;
 
   // Axis-aligned bounds of the sector: {min, max}.
-  std::array<Vec2, 2> bounds() const;
+  std::array<Vec2, 2> bounds() const { return {apex + box_lo, apex + box_hi}; }
 };
 
 }  // namespace hexplan

@@ -148,9 +148,9 @@ TEST(Golden, FreeGaitAndSlidingMctsOnFlat) {
   EXPECT_EQ(free_gait.result.steps, 16);
   EXPECT_NEAR(free_gait.result.advance, 8.10447925162223, 1e-9);
   const Plan sliding = make_plan(request("flat", Method::SlidingMcts));
-  EXPECT_EQ(sliding.result.steps, 16);
-  EXPECT_EQ(sliding.result.nodes, 3735u);
-  EXPECT_NEAR(sliding.result.advance, 8.171145918288897, 1e-9);
+  EXPECT_EQ(sliding.result.steps, 15);
+  EXPECT_EQ(sliding.result.nodes, 5137u);
+  EXPECT_NEAR(sliding.result.advance, 8.10447925162223, 1e-9);
 }
 
 TEST(Validator, FindsAMovedSupportFootAndAFootOffTheTerrain) {

@@ -106,3 +106,52 @@ TEST(Model, KinematicMarginsAndMaxStepAtTheNominalStance) {
   // all six 5-leg sets and the full stance: 2 + 9 + 6 + 1.
   EXPECT_EQ(opts.size(), 18u);
 }
+
+TEST(Model, FastFeasibilityAndMarginsMatchThePlainHullComputation) {
+  // Along random rollouts on a random field, the pair-table / star-shaped fast paths give
+  // the same feasible support states, SM_s and MS_s as building each convex hull (the
+  // random policy's per-state evaluation is checked through its landings' validity in
+  // the method tests, and here through scheduled steps of every table state).
+  const Robot robot;
+  MapSpec m;
+  m.random = RandomField{350, 5};
+  const Terrain terrain(m, pad(robot, m));
+  const TransitionModel model(robot, terrain, Params{}, 0);
+  Rng rng(9);
+  int states = 0, options = 0;
+  for (int run = 0; run < 20; ++run) {
+    HexState x = model.start_state();
+    for (int step = 0; step < 60; ++step) {
+      std::vector<SupportOption> fast, plain;
+      model.feasible_supports(x, fast);
+      model.feasible_supports_reference(x, plain);
+      ASSERT_EQ(fast.size(), plain.size());
+      for (std::size_t k = 0; k < fast.size(); ++k) {
+        ASSERT_EQ(fast[k].support, plain[k].support);
+        ASSERT_NEAR(fast[k].cog_margin, plain[k].cog_margin, 1e-12);
+        ASSERT_NEAR(fast[k].max_step, plain[k].max_step, 1e-12);
+      }
+      // A scheduled step exists for a support state exactly when it is feasible (loop
+      // rule aside) and its swing legs all find footholds; its step is MS_s.
+      for (const SupportOption& o : plain) {
+        HexState y;
+        if (model.scheduled_step(x, o.support, y).empty()) {
+          ASSERT_NEAR(y.step, o.max_step, 1e-12);
+        }
+      }
+      // The state's margin (star-shaped pass after landing) equals the plain hull's.
+      std::array<Vec2, kLegs> pts;
+      int n = 0;
+      for (int i = 0; i < kLegs; ++i)
+        if (x.foot[i] != kNoFoothold) pts[n++] = terrain.foothold(x.foot[i]);
+      ASSERT_NEAR(x.margin, stability_margin(convex_hull(pts.data(), n), x.body), 1e-12);
+      ++states;
+      options += static_cast<int>(fast.size());
+      HexState next;
+      if (!model.random_step(x, rng, next)) break;
+      x = next;
+    }
+  }
+  EXPECT_GT(states, 200);
+  EXPECT_GT(options, 2000);
+}
