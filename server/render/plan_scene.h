@@ -1,0 +1,29 @@
+#pragma once
+// What every view of a plan shares: its title, the step to show, the resolved terrain and
+// the outlines of map shapes.
+#include "plan/plan.h"
+#include "terrain/terrain.h"
+
+#include <string>
+#include <vector>
+
+namespace hexplan::render {
+
+// "hole · Sliding-MCTS · seed 1 · broken L5" (map, method as the paper names it, seed, and
+// the broken legs when there are any).
+std::string plan_title(const Plan& plan);
+
+// The state index a view shows: step in 0..states-1, or -1 for the last state. Throws
+// io::InputError (field "step") otherwise, and when the plan has no states.
+int resolve_step(const Plan& plan, int step);
+
+// The plan's terrain with its start pad (MODEL.md §2): the footholds the planner saw.
+Terrain plan_terrain(const Plan& plan);
+
+// A map shape's outline in world metres (circles as `segments`-gons), counter-clockwise.
+std::vector<Vec2> shape_outline(const Shape& shape, int segments = 64);
+
+// Feet of the legs in `legs`, in leg order.
+std::vector<Vec2> feet_of(const StateRecord& s, LegMask legs);
+
+}  // namespace hexplan::render
