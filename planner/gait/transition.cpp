@@ -13,6 +13,14 @@ constexpr long kExhaustiveCombinations = 64;
 // A COG this close to the reduced polygon's boundary counts as on it (m): a body that moved
 // exactly AA ends there, and rounding must not decide whether it may stand.
 constexpr double kMarginTolerance = 1e-9;
+// Unit vectors every 22.5 degrees: the directions of the support-function bound in land().
+constexpr double kBoundDirections[16][2] = {
+    {1, 0}, {0.9238795325112867, 0.3826834323650898}, {0.7071067811865476, 0.7071067811865476},
+    {0.3826834323650898, 0.9238795325112867}, {0, 1}, {-0.3826834323650898, 0.9238795325112867},
+    {-0.7071067811865476, 0.7071067811865476}, {-0.9238795325112867, 0.3826834323650898}, {-1, 0},
+    {-0.9238795325112867, -0.3826834323650898}, {-0.7071067811865476, -0.7071067811865476},
+    {-0.3826834323650898, -0.9238795325112867}, {0, -1}, {0.3826834323650898, -0.9238795325112867},
+    {0.7071067811865476, -0.7071067811865476}, {0.9238795325112867, -0.3826834323650898}};
 }  // namespace
 
 TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params,
@@ -28,6 +36,16 @@ TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, con
   for (int i = 0; i < kLegs; ++i) {
     sector_[i] = robot.workspace(i, Vec2::Zero(), yaw_);
     nominal_offset_[i] = robot.nominal_foothold(i, Vec2::Zero(), yaw_);
+  }
+  // The random policy's slots (support state, step, combination) for every ground mask.
+  for (unsigned ground = 0; ground < 64; ++ground) {
+    const auto& table = support_state_table();
+    for (std::uint32_t k = 0; k < table.size(); ++k) {
+      if (table[k] & ~ground) continue;
+      for (std::uint32_t j = 0; j < 3; ++j)
+        for (std::uint32_t c = 0; c < static_cast<std::uint32_t>(params_.footholds_per_action); ++c)
+          slots_by_ground_[ground].push_back(k << 8 | j << 4 | c);
+    }
   }
   // A foot in its sector is seen from the body centre within +-delta of its hip bearing
   // (largest at the outer radius and the sector's edge). When neighbouring bearings are
@@ -271,8 +289,8 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   // Exhaustive search over the (kept) combinations; the best `count` distinct ones win.
   // Ties keep the earlier combination in candidate order (higher KM for lower legs).
   struct Scored {
-    double score;
-    HexState state;
+    double score, margin;
+    std::array<int, kLegs> pick;
   };
   std::array<Scored, 8> best;
   int n_best = 0;
@@ -283,18 +301,39 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   for (int i = 0; i < kLegs; ++i)
     if (has_leg(s, i)) by_leg[i] = terrain_.foothold(x.foot[i]);
   for (int k = 0; k < n_swing; ++k) down |= leg_bit(swing[k]);
+
+  // An upper bound on SM after landing, whatever the combination: the polygon lies in the
+  // hull of the support feet and every kept candidate, and SM <= its support function
+  // max_q u.(q - COG) in any direction u. A combination whose KM term plus this bound
+  // cannot beat the kept scores is skipped without computing its polygon (exactly the same
+  // result as scoring it: the bound is padded by more than rounding).
+  double sm_bound = std::numeric_limits<double>::infinity();
+  if (n_swing > 0) {
+    constexpr int kDirections = 16;
+    for (int u = 0; u < kDirections; ++u) {
+      const Vec2 dir(kBoundDirections[u][0], kBoundDirections[u][1]);
+      double h = -std::numeric_limits<double>::infinity();
+      for (int i = 0; i < kLegs; ++i)
+        if (has_leg(s, i)) h = std::max(h, dir.dot(by_leg[i] - next.body));
+      for (int k = 0; k < n_swing; ++k)
+        for (int c = 0; c < size[k]; ++c)
+          h = std::max(h, dir.dot(terrain_.foothold(scratch_candidates_[swing[k]][c].id) - next.body));
+      sm_bound = std::min(sm_bound, h);
+    }
+    sm_bound += 1e-9;
+  }
   while (true) {
     bool distinct = true;
     double km_sum = 0;
-    HexState cand_state = next;
     for (int k = 0; k < n_swing && distinct; ++k) {
       const Candidate& c = scratch_candidates_[swing[k]][pick[k]];
       for (int j = 0; j < k; ++j) distinct = distinct && scratch_candidates_[swing[j]][pick[j]].id != c.id;
       km_sum += c.km;
-      by_leg[swing[k]] = terrain_.foothold(c.id);
-      cand_state.foot[swing[k]] = c.id;
     }
-    if (distinct) {
+    const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
+    const bool hopeless = n_best == count && params_.w_km * mean_km + params_.w_sm * sm_bound <= best[count - 1].score;
+    if (distinct && !hopeless) {
+      for (int k = 0; k < n_swing; ++k) by_leg[swing[k]] = terrain_.foothold(scratch_candidates_[swing[k]][pick[k]].id);
       int n = 0;
       for (int i = 0; i < kLegs; ++i)
         if (has_leg(down, i)) pts[n++] = by_leg[i];
@@ -302,19 +341,17 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
       // feet in leg order around it the star-shaped pass applies.
       const double sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body)
                                                : hull_margin(pts.data(), n, next.body);
-      const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
       const double score = params_.w_km * mean_km + params_.w_sm * sm;
-      cand_state.margin = sm;
       // Insert into the sorted top list (strictly better moves ahead).
       int pos = n_best;
       while (pos > 0 && score > best[pos - 1].score) --pos;
       if (pos < count) {
         for (int j = std::min(n_best, count - 1); j > pos; --j) best[j] = best[j - 1];
-        best[pos] = {score, cand_state};
+        best[pos] = {score, sm, pick};
         n_best = std::min(n_best + 1, count);
       }
     }
-    int k = 0;  // next combination (mixed radix, last swing leg fastest... first leg slowest)
+    int k = 0;  // next combination (mixed radix: the last swing leg changes fastest)
     for (k = n_swing - 1; k >= 0; --k) {
       if (++pick[k] < size[k]) break;
       pick[k] = 0;
@@ -322,7 +359,12 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     if (k < 0) break;
   }
   if (n_best == 0) return false;  // swing legs compete for the same single footholds
-  for (int j = 0; j < n_best; ++j) out.push_back(best[j].state);
+  for (int j = 0; j < n_best; ++j) {
+    HexState y = next;
+    for (int k = 0; k < n_swing; ++k) y.foot[swing[k]] = scratch_candidates_[swing[k]][best[j].pick[k]].id;
+    y.margin = best[j].margin;
+    out.push_back(y);
+  }
   return true;
 }
 
@@ -454,16 +496,10 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
   // Slots (support state, step, combination) over the whole table: rejection sampling
   // keeps the draw uniform over the valid actions while evaluating only the support
   // states it draws (each at most once).
-  const LegMask ground = x.contact();
   const int per = params_.footholds_per_action;
-  std::vector<std::uint32_t>& slots = slot_buffer_;
-  slots.clear();
   const auto& table = support_state_table();
-  for (std::uint32_t k = 0; k < table.size(); ++k) {
-    if (table[k] & ~ground) continue;
-    for (std::uint32_t j = 0; j < 3; ++j)
-      for (std::uint32_t c = 0; c < static_cast<std::uint32_t>(per); ++c) slots.push_back(k << 8 | j << 4 | c);
-  }
+  std::vector<std::uint32_t>& slots = slot_buffer_;
+  slots = slots_by_ground_[x.contact()];
   std::array<double, kLegs> km;
   kinematic_margins(x, km);
   const Vec2 md = motion_direction(x.body);

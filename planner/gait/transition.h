@@ -125,6 +125,7 @@ private:
   std::array<AnnularSector, kLegs> sector_;  // workspaces at body = origin
   std::array<Vec2, kLegs> nominal_offset_;   // nominal footholds relative to the body
   bool feet_in_angular_order_ = false;       // see the constructor
+  std::array<std::vector<std::uint32_t>, 64> slots_by_ground_;  // random_step's draws per ground mask
   // Scratch buffers for the hot path (the model is used by one thread at a time).
   mutable std::vector<SupportOption> scratch_options_;
   mutable std::vector<HexState> scratch_states_;

@@ -2,6 +2,7 @@
 
 #include "gait/hex_domain.h"
 #include "search/fast_mcts.h"
+#include "search/parallel_sliding_mcts.h"
 #include "search/sliding_mcts.h"
 #include "search/standard_mcts.h"
 
@@ -88,7 +89,18 @@ struct PlanRun::Impl {
         search = std::make_unique<FastMcts<HexDomain>>(domain, rq.params, rq.seed, start, sink);
         break;
       case Method::SlidingMcts:
-        search = std::make_unique<SlidingMcts<HexDomain>>(domain, rq.params, rq.seed, start, sink);
+        if (rq.params.threads > 1) {
+          // Root parallel: one transition model (scratch buffers) and domain per thread.
+          std::vector<const HexDomain*> domains{&domain};
+          for (int t = 1; t < rq.params.threads; ++t) {
+            worker_models.push_back(std::make_unique<TransitionModel>(robot, terrain, rq.params, rq.broken));
+            worker_domains.push_back(std::make_unique<HexDomain>(*worker_models.back(), RolloutPolicy::Random));
+            domains.push_back(worker_domains.back().get());
+          }
+          search = std::make_unique<ParallelSlidingMcts<HexDomain>>(domains, rq.params, rq.seed, start, sink);
+        } else {
+          search = std::make_unique<SlidingMcts<HexDomain>>(domain, rq.params, rq.seed, start, sink);
+        }
         break;
       default:
         gait_states.push_back(start);
@@ -181,6 +193,8 @@ struct PlanRun::Impl {
   HexDomain domain;
   Method method;
   EventSink* sink;
+  std::vector<std::unique_ptr<TransitionModel>> worker_models;  // threads > 1
+  std::vector<std::unique_ptr<HexDomain>> worker_domains;
   std::unique_ptr<SearchRun<HexDomain>> search;
   std::vector<HexState> gait_states;
   LegMask next_tripod = kTripodB;

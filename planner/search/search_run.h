@@ -43,8 +43,8 @@ public:
   SearchStatus status() const { return status_; }
   const std::string& reason() const { return reason_; }
   const std::vector<State>& committed() const { return committed_; }
-  const Tree<State>& tree() const { return tree_; }
-  std::uint32_t root() const { return root_; }
+  virtual const Tree<State>& tree() const { return tree_; }
+  virtual std::uint32_t root() const { return root_; }
   std::uint64_t nodes_created() const { return nodes_created_; }
   std::uint64_t rollouts() const { return rollouts_; }
   std::uint64_t iterations() const { return iterations_; }
@@ -149,31 +149,33 @@ protected:
   // shared stop rules. Returns false when the run finished.
   bool commit_path(std::uint32_t from, std::uint32_t to) {
     const std::vector<std::uint32_t> p = tree_.path(from, to);
-    for (std::size_t k = 1; k < p.size(); ++k) {
-      const auto& n = tree_[p[k]];
-      committed_.push_back(n.state);
-      committed_stall_.push_back(n.stall);
-      if (sink_) {
-        SearchEvent e;
-        e.kind = EventKind::StepCommitted;
-        e.node = p[k];
-        e.step_index = static_cast<int>(committed_.size() - 1);
-        sink_->on_event(std::move(e));
-      }
-      if (domain_.at_goal(n.state)) {
-        finish(SearchStatus::Goal, "reached the goal");
-        return false;
-      }
-      if (stuck(n.stall)) {
-        finish(SearchStatus::Stuck, std::to_string(params_.n_stop) +
-                                        " consecutive transitions advanced less than " +
-                                        fmt(params_.progress_eps) + " m");
-        return false;
-      }
-      if (static_cast<int>(committed_.size()) - 1 >= params_.step_cap) {
-        finish(SearchStatus::Budget, "reached the step cap of " + std::to_string(params_.step_cap) + " transitions");
-        return false;
-      }
+    for (std::size_t k = 1; k < p.size(); ++k)
+      if (!commit_state(tree_[p[k]].state, tree_[p[k]].stall, p[k])) return false;
+    return true;
+  }
+  // Appends one state (its stall count: consecutive no-progress transitions ending there).
+  bool commit_state(const State& s, std::uint8_t stall, std::uint32_t node) {
+    committed_.push_back(s);
+    committed_stall_.push_back(stall);
+    if (sink_) {
+      SearchEvent e;
+      e.kind = EventKind::StepCommitted;
+      e.node = node;
+      e.step_index = static_cast<int>(committed_.size() - 1);
+      sink_->on_event(std::move(e));
+    }
+    if (domain_.at_goal(s)) {
+      finish(SearchStatus::Goal, "reached the goal");
+      return false;
+    }
+    if (stuck(stall)) {
+      finish(SearchStatus::Stuck, std::to_string(params_.n_stop) + " consecutive transitions advanced less than " +
+                                      fmt(params_.progress_eps) + " m");
+      return false;
+    }
+    if (static_cast<int>(committed_.size()) - 1 >= params_.step_cap) {
+      finish(SearchStatus::Budget, "reached the step cap of " + std::to_string(params_.step_cap) + " transitions");
+      return false;
     }
     return true;
   }

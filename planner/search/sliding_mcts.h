@@ -28,6 +28,54 @@ public:
 
   void iterate() override {
     if (this->finished()) return;
+    sample();
+    if (this->finished()) return;
+    if (++samples_ >= this->params_.n_samp || this->tree_[this->root_].has(kExhausted)) decide();
+    else if (this->node_cap_reached())
+      this->stop_with_budget("reached the node cap of " + std::to_string(this->params_.max_nodes) + " nodes");
+  }
+
+  // What a root-parallel search merges across trees at a decision.
+  struct RootChild {
+    State state;
+    double value;
+    std::uint32_t visits;
+    bool dead_end;
+  };
+  std::vector<RootChild> root_children() {
+    std::vector<RootChild> out;
+    auto& tree = this->tree_;
+    for (std::uint32_t c = tree[this->root_].first_child; c != kNoNode; c = tree[c].next_sibling)
+      out.push_back({tree[c].state, tree[c].value, tree[c].visits, !generate(c)});
+    return out;
+  }
+  double root_reach() const { return this->tree_[this->root_].reach; }
+  bool root_exhausted() const { return this->tree_[this->root_].has(kExhausted); }
+  // Moves the root to the child with this state, keeping its subtree, or to a fresh tree
+  // at that state when this tree never expanded it. Commits nothing.
+  void slide_to(const State& s) {
+    auto& tree = this->tree_;
+    for (std::uint32_t c = tree[this->root_].first_child; c != kNoNode; c = tree[c].next_sibling)
+      if (tree[c].state == s) {
+        this->root_ = c;
+        samples_ = 0;
+        return;
+      }
+    const std::uint8_t stall = this->stall_after(tree[this->root_].state, tree[this->root_].stall, s);
+    this->reset_tree(s, stall);
+    tree[this->root_].reach = this->domain_.advance(s);
+    samples_ = 0;
+  }
+  // The committed path of a goal found by sample(): the states below the root, in order.
+  std::vector<State> goal_path() const {
+    std::vector<State> out;
+    for (std::size_t k = goal_from_; k < this->committed_.size(); ++k) out.push_back(this->committed_[k]);
+    return out;
+  }
+
+  // One sample: selection, expansion of one random untried action, rollout, backup.
+  void sample() {
+    if (this->finished()) return;
     auto& tree = this->tree_;
     const D& dom = this->domain_;
     const Params& prm = this->params_;
@@ -76,6 +124,7 @@ public:
         const std::uint32_t c = this->add_node(n, s);
         this->emit(EventKind::Expanded, c);
         if (dom.at_goal(tree[c].state)) {
+          goal_from_ = this->committed_.size();
           if (this->commit_path(root, c)) this->finish(SearchStatus::Goal, "reached the goal");
           return;
         }
@@ -108,10 +157,6 @@ public:
         if (tree[c].has(kTerminal)) mark_exhausted(c);
       }
     }
-
-    if (++samples_ >= prm.n_samp || tree[root].has(kExhausted)) decide();
-    else if (this->node_cap_reached())
-      this->stop_with_budget("reached the node cap of " + std::to_string(prm.max_nodes) + " nodes");
   }
 
 private:
@@ -215,6 +260,7 @@ private:
   }
 
   int samples_ = 0;
+  std::size_t goal_from_ = 0;  // where a goal path found by sample() starts in committed_
 };
 
 }  // namespace hexplan

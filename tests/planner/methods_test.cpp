@@ -171,3 +171,17 @@ TEST(Validator, FindsAMovedSupportFootAndAFootOffTheTerrain) {
   EXPECT_TRUE(moved);
   EXPECT_TRUE(off);
 }
+
+TEST(Methods, RootParallelSlidingMctsIsValidAndDeterministicForAGivenThreadCount) {
+  PlanRequest rq = request("random-400", Method::SlidingMcts, 0, 3);
+  rq.params.threads = 2;
+  rq.params.n_samp = 200;
+  const Plan a = make_plan(rq);
+  const Plan b = make_plan(rq);
+  EXPECT_EQ(violations_text(a), "");
+  ASSERT_EQ(a.states.size(), b.states.size());
+  for (std::size_t k = 0; k < a.states.size(); ++k) EXPECT_EQ(a.states[k].feet, b.states[k].feet);
+  EXPECT_EQ(a.result.nodes, b.result.nodes);
+  // Each decision is one iteration of N_Samp samples split across the threads.
+  EXPECT_EQ(a.result.iterations % 200, 0u);
+}
