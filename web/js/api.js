@@ -58,6 +58,8 @@ export function followRun(id, { onEvents, onError }) {
   const es = new EventSource(`/api/runs/${encodeURIComponent(id)}/events`);
   let last = 0;
   let closed = false;
+  let markReady;
+  const ready = new Promise((res) => { markReady = res; });
   const close = () => {
     if (!closed) { closed = true; es.close(); }
   };
@@ -74,14 +76,17 @@ export function followRun(id, { onEvents, onError }) {
       fresh.push(ev);
     }
     if (fresh.length) onEvents(fresh);
+    markReady();
     if (fresh.some((e) => e.type === 'finished' || e.type === 'error')) close();
   });
   es.onerror = () => {
     if (closed) return;
     if (es.readyState === EventSource.CLOSED) {
       closed = true;
+      markReady();
       if (onError) onError();
     }
   };
-  return { close, get closed() { return closed; } };
+  // `ready` resolves once the first batch (the snapshot) has been applied
+  return { close, ready, get closed() { return closed; } };
 }

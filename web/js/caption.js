@@ -93,3 +93,7 @@ export function captionCommit(ev, state) {
   const sup = state && state.support ? state.support.map((b) => (b ? '1' : '0')).join('') : '';
   return `<b>Commit.</b> Step ${ev.index} is fixed in the plan${sup ? ` (support state ${sup}, step ${f2(state.step)} m, margin ${f2(state.margin)} m)` : ''}.`;
 }
+
+export function captionCommitRange(first, last, state) {
+  return `<b>Commit.</b> Steps ${first}-${last} are fixed in the plan (the path down the tree; the last one: step ${f2(state.step)} m, margin ${f2(state.margin)} m).`;
+}

@@ -44,14 +44,15 @@ const run = new RunController({
   states: (states) => onLiveStates(states),
   gait: (rows) => { if (rows) gait.set(rows.map((r) => r || ['swing', 'swing', 'swing', 'swing', 'swing', 'swing'])); else gait.clear(); },
   gaitRow: (k, legs) => gait.put(k, legs),
-  phase: (p) => setPhase(p),
-  caption: (html) => { $('#caption').innerHTML = html || defaultCaption(); },
+  phase: (p) => { if (p === 'select') { app.ghosts = []; view.invalidate(); } setPhase(p); },
+  caption: (html) => { const c = $('#caption'); c.innerHTML = html || defaultCaption(); c.scrollTop = c.scrollHeight; },
   rollout: (ev, first) => addGhost(ev, first),
   finished: (r) => onFinished(r),
   error: (e) => showError(e),
   isSearch: (m) => methods.isSearch(m),
 });
 const treeView = new TreeView($('#tree-view'), run.tree);
+app.run = run;
 treeView.onSelect = (id) => selectNode(id);
 
 const editor = new Editor(view, app.doc, {
@@ -430,7 +431,7 @@ async function startRun(mode) {
   if (!preflight()) return false;
   app.ghosts = [];
   app.selectedNode = NONE;
-  app.followLive = true;
+  app.followLive = app.pendingStep === undefined;
   player.clear();
   const body = runBody(methods.method, mode);
   run.brokenAtStart = body.broken_legs || [];
@@ -523,6 +524,7 @@ function updateRunUi() {
   $('#progress-text').textContent = p
     ? `iteration ${p.iterations} · ${fmtCount(p.nodes)} nodes · ${p.steps} steps · advance ${fmt(p.advance, 2)} m · frontier ${fmt(p.frontier, 2)} m · ${fmt(p.elapsed_s, 1)} s`
     : r ? `${r.method}: starting…` : 'no run';
+  $('#run-id').textContent = r ? `${r.id} · ${r.method} · ${r.mode} mode` : '';
   // metrics
   const res = (run.plan && run.plan.result) || (r && r.result);
   const metrics = $('#metrics');
@@ -541,9 +543,14 @@ function updateRunUi() {
     metrics.textContent = '';
   }
   if (!r || r.mode !== 'step') $('#caption').innerHTML = defaultCaption();
+  for (const b of $$('#shape-list button, #tools-panel > .row button')) if (b.id !== 'undo' && b.id !== 'redo') b.disabled = active;
+  $('#map-select').disabled = active;
+  $('#random-go').disabled = active;
+  $('#import-map').disabled = active;
+  if (active) { $('#undo').disabled = true; $('#redo').disabled = true; }
+  else { $('#undo').disabled = !app.doc.undoStack.length; $('#redo').disabled = !app.doc.redoStack.length; }
   updateTreeStats();
   updatePlayback();
-  updateMapUi();
 }
 
 function updateTreeStats() {
@@ -705,6 +712,10 @@ function bindControls() {
     });
   }
   document.addEventListener('keydown', onKey);
+  // leaving the page cancels its active run, so it does not hold one of the server's run slots
+  window.addEventListener('pagehide', () => {
+    if (run.active) fetch(`/api/runs/${encodeURIComponent(run.id)}`, { method: 'DELETE', keepalive: true }).catch(() => {});
+  });
   window.addEventListener('beforeunload', (e) => { if (app.doc.dirty) { e.preventDefault(); e.returnValue = ''; } });
 }
 function stepPlayback(d) {

@@ -73,6 +73,8 @@ export class RunController {
       const r = await api.createRun(body);
       this.run = { id: r.id, mode: r.mode || body.mode, method: body.method, status: r.status, progress: null, result: null, seed: body.seed };
       this.stream = followRun(r.id, { onEvents: (evs) => this.onEvents(evs), onError: () => this.streamLost() });
+      // a step-mode run waits for its snapshot, so the first step's events stream one by one
+      if (body.mode === 'step') await Promise.race([this.stream.ready, new Promise((res) => setTimeout(res, 3000))]);
       this.setStatus(r.status === 'paused' ? 'paused' : 'running');
       return true;
     } catch (e) {
@@ -176,7 +178,10 @@ export class RunController {
   applySnapshot(ev) {
     const t = this.tree;
     t.reset();
-    for (const n of ev.nodes || []) t.add(n);
+    // Standard MCTS: node events carry the pass rate X = passes / visits, but the server's
+    // snapshot nodes carry the raw pass count; a value above 1 tells them apart.
+    const raw = this.method === 'mcts' && (ev.nodes || []).some((n) => n.value > 1 + 1e-9);
+    for (const n of ev.nodes || []) t.add(raw ? { ...n, value: n.visits ? n.value / n.visits : 0 } : n);
     if (ev.root !== undefined && ev.root !== null) t.setRoot(ev.root);
     if (ev.master_branch) t.masterBranch = ev.master_branch.slice();
     this.states = (ev.states || []).slice();
@@ -193,7 +198,8 @@ export class RunController {
       this.iterations = ev.run.progress ? ev.run.progress.iterations : 0;
     }
     this.hooks.states(this.states);
-    if (this.run.status !== 'running' && this.run.status !== 'paused' && ev.run) this.finish(ev.run);
+    // a run that ended before the stream opened: its snapshot has no plan, so fetch it
+    if (this.run.status !== 'running' && this.run.status !== 'paused' && ev.run) this.fetchPlan();
   }
 
   // Plays queued step-mode events phase by phase.
@@ -288,11 +294,20 @@ export class RunController {
         this.highlights = {};
         this.captions.push(`<b>New search.</b> Standard MCTS starts a fresh tree at the end of the committed path.`);
         break;
-      case 'step_committed':
+      case 'step_committed': {
         this.states[ev.index] = ev.state;
-        this.captions.push(cap.captionCommit(ev, ev.state));
+        // consecutive commits (a path committed at once) share one caption
+        const prev = this.commitRun;
+        if (prev && prev.captionIndex === this.captions.length - 1 && prev.last === ev.index - 1) {
+          prev.last = ev.index;
+          this.captions[prev.captionIndex] = cap.captionCommitRange(prev.first, ev.index, ev.state);
+        } else {
+          this.captions.push(cap.captionCommit(ev, ev.state));
+          this.commitRun = { first: ev.index, last: ev.index, captionIndex: this.captions.length - 1 };
+        }
         this.hooks.states(this.states);
         break;
+      }
       case 'gait_row':
         this.gaitRows[ev.index - 1] = ev.legs;
         this.hooks.gaitRow(ev.index, ev.legs);
@@ -311,7 +326,8 @@ export class RunController {
         break;
       case 'finished':
         if (this.run) {
-          this.run.status = ev.status === 'cancelled' ? 'cancelled' : ev.status || 'finished';
+          // `status` may be the run's (finished, cancelled, error) or the result's (goal, stuck, ...)
+          this.run.status = ['cancelled', 'error'].includes(ev.status) ? ev.status : 'finished';
           this.run.result = ev.result;
         }
         this.fetchPlan();
@@ -353,7 +369,8 @@ export class RunController {
   }
 
   finish(r) {
-    if (this.plan && this.plan === r.plan) return;
+    if (this.finishedId === this.run.id) return; // the stream's end and a poll may both get here
+    if (r.plan) this.finishedId = this.run.id;
     this.flushQueue();
     this.run.status = r.status;
     this.run.progress = r.progress || this.run.progress;

@@ -85,15 +85,13 @@ export class TreeView {
   // Device-pixel position of a node.
   px(id) { return this.tx + this.store.lx[id] * this.kx; }
   py(id) { return this.ty + this.store.depth[id] * this.ky; }
-  // Radius of a node with fewer than three visits at this zoom (0: one pixel).
-  radius0() {
-    const zoom = Math.max(1, Math.min(3, this.kx / (6 * this.dpr)));
-    return zoom < 2 ? 0 : Math.min(9 * this.dpr, Math.floor(Math.log2(2) * 0.7 * zoom * this.dpr));
-  }
+  // Node radius in device px: a base that grows with the spacing of the leaves (so a small
+  // tree has visible nodes), plus a term in log(visits).
+  base() { return Math.max(0, Math.min(4 * this.dpr, this.kx * 0.22)); }
+  radius0() { const b = this.base(); return Math.floor(b + Math.log2(3) * (0.5 * this.dpr + b * 0.25)); } // visits <= 2
   radius(id) {
-    const v = this.store.visits[id];
-    const zoom = Math.max(1, Math.min(3, this.kx / (6 * this.dpr)));
-    return v < 3 && zoom < 2 ? 0 : Math.min(9 * this.dpr, Math.floor(Math.log2(v) * 0.7 * zoom * this.dpr));
+    const b = this.base();
+    return Math.min(10 * this.dpr, Math.floor(b + Math.log2(1 + this.store.visits[id]) * (0.5 * this.dpr + b * 0.25)));
   }
 
   draw() {
@@ -110,7 +108,9 @@ export class TreeView {
     const L = s.count ? this.ensureLayout() : null;
     if (L && L.nodes) {
       const order = L.order, lx = s.lx, depth = s.depth, par = s.parent;
-      const vmin = s.vmin, span = s.vmax > s.vmin ? s.vmax - s.vmin : 1;
+      // all values equal (or none yet): the middle of the colour map
+      const flat = !(s.vmax > s.vmin);
+      const vmin = flat ? s.vmin - 0.5 : s.vmin, span = flat ? 1 : s.vmax - s.vmin;
       const inRoot = this.rootMembership(L);
       // edges as elbows: parent down to mid-level, one bar across its children, a stub down
       // to each child; a fan of k children costs about k * ky/2 + its width in pixels
@@ -221,9 +221,10 @@ export class TreeView {
       const [x, y] = P(id);
       ctx.font = `${10 * d}px "DejaVu Sans", sans-serif`;
       const w = ctx.measureText(text).width + 6 * d;
+      const lx = Math.max(2 * d, Math.min(x + 5 * d, this.canvas.width - w - 2 * d));
       ctx.fillStyle = 'rgba(255,255,255,0.9)';
-      ctx.fillRect(x + 5 * d, y + dy * d - 10 * d, w, 13 * d);
-      ctx.fillStyle = colour; ctx.fillText(text, x + 8 * d, y + dy * d);
+      ctx.fillRect(lx, y + dy * d - 10 * d, w, 13 * d);
+      ctx.fillStyle = colour; ctx.fillText(text, lx + 3 * d, y + dy * d);
     };
     // committed path (tree root to the search root)
     if (this.scope === 'all' && s.has(s.root) && s.root !== s.treeRoot) polyline(s.pathFromRoot(s.root), '#263238', 2.5);

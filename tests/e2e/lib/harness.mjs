@@ -1,11 +1,8 @@
 // Shared by the e2e specs: launches Debian's Chromium through playwright-core (no browser
-// download) with a fresh user data dir, opens the app served by the `hexplan serve` that
+// download), opens the app served by the `hexplan serve` that
 // run.sh started (HEXPLAN_URL), and records console errors and page errors so each test can
 // assert there were none.
 import { chromium } from 'playwright-core';
-import fs from 'node:fs';
-import os from 'node:os';
-import path from 'node:path';
 
 export const BASE = process.env.HEXPLAN_URL || 'http://127.0.0.1:8123';
 export const CHROMIUM = process.env.HEXPLAN_CHROMIUM || '/usr/bin/chromium';
@@ -14,25 +11,35 @@ const ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '
   '--disable-background-networking', '--disable-component-update', '--disable-sync',
   '--font-render-hinting=none', '--force-color-profile=srgb', '--hide-scrollbars'];
 
-// Opens a browser context; returns {context, page, errors, close}.
+// One browser per spec file (each file runs in its own process). chromium.launch() starts it
+// with a fresh temporary user data dir (removed on close); every test gets its own context
+// (fresh storage and cookies).
+let browserPromise = null;
+export function getBrowser() {
+  if (!browserPromise) browserPromise = chromium.launch({ executablePath: CHROMIUM, args: ARGS, headless: true });
+  return browserPromise;
+}
+export async function closeBrowser() {
+  if (!browserPromise) return;
+  const b = await browserPromise;
+  browserPromise = null;
+  await b.close();
+}
+
+// Opens the app in a new context; returns {context, page, errors, close}.
 export async function openApp(hash = '', opts = {}) {
-  const dir = fs.mkdtempSync(path.join(os.tmpdir(), 'hexplan-e2e-'));
-  const context = await chromium.launchPersistentContext(dir, {
-    executablePath: CHROMIUM, args: ARGS, headless: true,
-    viewport: opts.viewport || VIEWPORT, deviceScaleFactor: 1, reducedMotion: 'reduce',
-    acceptDownloads: true,
+  const browser = await getBrowser();
+  const context = await browser.newContext({
+    viewport: opts.viewport || VIEWPORT, deviceScaleFactor: 1, reducedMotion: 'reduce', acceptDownloads: true,
   });
-  const page = context.pages()[0] || (await context.newPage());
+  const page = await context.newPage();
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(`console.error: ${m.text()}`); });
   page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
   page.setDefaultTimeout(30000);
   await page.goto(BASE + '/' + (hash ? '#' + hash : ''));
   await waitReady(page);
-  const close = async () => {
-    await context.close();
-    fs.rmSync(dir, { recursive: true, force: true });
-  };
+  const close = async () => { await context.close(); };
   return { context, page, errors, close };
 }
 

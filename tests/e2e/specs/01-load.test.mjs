@@ -1,8 +1,10 @@
 // The page loads with the default map, the method registry and no console errors.
-import { test } from 'node:test';
+import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, state } from '../lib/harness.mjs';
+import { openApp, closeBrowser, state } from '../lib/harness.mjs';
 import { expectScreenshot } from '../lib/screenshot.mjs';
+
+after(closeBrowser);
 
 test('page loads with the default map and no console errors', async () => {
   const app = await openApp();

@@ -1,7 +1,9 @@
 // Draw footholds and a hole, save, reload, see them; a failed save loses nothing; undo/redo.
-import { test } from 'node:test';
+import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, state, waitState, api } from '../lib/harness.mjs';
+import { openApp, closeBrowser, state, waitState, api } from '../lib/harness.mjs';
+
+after(closeBrowser);
 
 const NAME = 'e2e-field-' + process.pid;
 

@@ -1,9 +1,11 @@
 // Break a leg and run sliding-mcts to the end: the gait chart shows that leg red or black,
 // never yellow (checked in the test hook's cells and in the chart's pixels). An impossible
 // leg set shows the server's 422 message.
-import { test } from 'node:test';
+import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, state, waitState, api } from '../lib/harness.mjs';
+import { openApp, closeBrowser, state, waitState, api } from '../lib/harness.mjs';
+
+after(closeBrowser);
 
 test('a broken leg is never a support leg in the gait chart', async () => {
   const app = await openApp('map=flat&method=sliding-mcts&seed=1&params=n_samp:60');

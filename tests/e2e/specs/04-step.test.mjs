@@ -1,9 +1,11 @@
 // Step a standard MCTS run: 10 iterations add exactly 10 nodes below the root (11 in all),
 // the same count the API reports; one more step plays its phases one by one with captions.
-import { test } from 'node:test';
+import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, state, waitState, api } from '../lib/harness.mjs';
+import { openApp, closeBrowser, state, waitState, api } from '../lib/harness.mjs';
 import { expectScreenshot } from '../lib/screenshot.mjs';
+
+after(closeBrowser);
 
 test('step mcts 10 iterations, then one phase by phase', async () => {
   const app = await openApp('map=flat&method=mcts&seed=3');
@@ -49,14 +51,18 @@ test('step mcts 10 iterations, then one phase by phase', async () => {
 });
 
 test('fast-mcts in step mode shows its master branch', async () => {
-  const app = await openApp('map=flat&method=fast-mcts-random&seed=1');
+  const app = await openApp('map=flat&method=fast-mcts-expert&seed=1');
   try {
     const { page, errors } = app;
-    await page.click('#step-10');
-    const s = await waitState(page, (s) => s.status !== 'running' && s.iterations >= 1 && s.tree.masterBranch > 1);
+    await page.getByTestId('step-button').click();
+    // one iteration: expand all children, a rollout from each, the farthest becomes the master branch
+    const s = await waitState(page, (s) => !s.phasesPending && s.iterations === 1 && s.tree.masterBranch > 1);
     assert.ok(s.tree.nodes > 10);
+    assert.match(await page.textContent('#caption'), /Master branch\./);
+    assert.match(await page.textContent('#caption'), /Rollouts\./);
+    const run = await api('GET', `/api/runs/${s.run.id}`);
+    assert.equal(run.body.progress.nodes, s.tree.nodes);
     assert.deepEqual(errors, []);
-    await page.getByTestId('cancel-button').click().catch(() => {});
   } finally {
     await app.close();
   }

@@ -1,9 +1,11 @@
 // Play back a plan: play advances the time, the slider scrubs it, the gait chart's cursor
 // follows, and a URL opens a given map, method, seed and step.
-import { test } from 'node:test';
+import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, state, waitState } from '../lib/harness.mjs';
+import { openApp, closeBrowser, state, waitState } from '../lib/harness.mjs';
 import { expectScreenshot } from '../lib/screenshot.mjs';
+
+after(closeBrowser);
 
 test('play, pause and scrub a finished plan', async () => {
   const app = await openApp('map=flat&method=tripod&seed=1');
@@ -47,19 +49,19 @@ test('play, pause and scrub a finished plan', async () => {
 });
 
 test('a URL opens a map, method, seed and step', async () => {
-  const app = await openApp('map=hole&method=free-gait&seed=2&broken=5&step=6');
+  const app = await openApp('map=hole&method=fast-mcts-expert&seed=1&broken=5&step=9');
   try {
     const { page, errors } = app;
     const s = await waitState(page, (s) => s.status === 'finished' && s.playback.steps > 0);
     assert.equal(s.map.name, 'hole');
-    assert.equal(s.method, 'free-gait');
+    assert.equal(s.method, 'fast-mcts-expert');
     assert.deepEqual(s.broken, [5]);
-    assert.equal(await page.getByTestId('seed-input').inputValue(), '2');
-    assert.equal(s.playback.t, 6);
-    assert.equal(s.playback.step, 6);
+    assert.equal(await page.getByTestId('seed-input').inputValue(), '1');
+    assert.equal(s.playback.t, 9);
+    assert.equal(s.playback.step, 9);
     assert.equal(s.gait[4].includes('support'), false);
     await page.waitForTimeout(300);
-    await expectScreenshot(page, 'playback-hole-step6');
+    await expectScreenshot(page, 'playback-hole-step9');
     assert.deepEqual(errors, []);
   } finally {
     await app.close();

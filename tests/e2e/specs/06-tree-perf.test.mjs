@@ -1,8 +1,10 @@
 // The tree view with 100,000 nodes: layout and frame times, measured in the page on a
 // synthetic MCTS-shaped tree built through the same store the event stream fills.
-import { test } from 'node:test';
+import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp } from '../lib/harness.mjs';
+import { openApp, closeBrowser } from '../lib/harness.mjs';
+
+after(closeBrowser);
 
 test('100,000-node tree: layout and redraw stay interactive', async () => {
   const app = await openApp();
