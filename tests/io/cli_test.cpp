@@ -1,1 +1,120 @@
+// The hexplan command line: exit codes and messages on bad input, plan output and check.
+#include "io/files.h"
+#include "io/json_codec.h"
+
 #include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <sys/wait.h>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(HEXPLAN_BINARY) + " " + args + " 2>&1";
+  Result r{-1, {}};
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string tmp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("hexplan-cli-test-" + name)).string();
+}
+
+}  // namespace
+
+TEST(Cli, BadInputExitsTwoNamingTheProblem) {
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {"plan --map flat --method nope", "hexplan plan: --method: unknown method \"nope\" (see `hexplan methods`)"},
+      {"plan --map flat --method tripod --broken 7", "hexplan plan: --broken: leg numbers are 1-6 separated by commas, got \"7\""},
+      {"plan --map flat --method tripod --set foo=1", "hexplan plan: --set: unknown parameter 'foo' (see `hexplan params`)"},
+      {"plan --map flat --method tripod --set n_samp=0", "hexplan plan: --set: parameter n_samp = 0 is out of range [1, 100000]"},
+      {"plan --map flat --method tripod --set n_samp=abc", "hexplan plan: --set n_samp: must be a finite number, got \"abc\""},
+      {"plan --map /nonexistent/map.json --method tripod", "hexplan plan: /nonexistent/map.json: is not a readable file"},
+      {"plan --map flat --method tripod --bogus 1", "hexplan plan: --bogus: is not an option of this command (see --help)"},
+      {"plan --method tripod", "hexplan plan: --map: is required (a built-in map name or a path)"},
+      {"frobnicate", "hexplan: unknown command \"frobnicate\""},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+  }
+}
+
+TEST(Cli, InvalidMapFileIsRejectedWithItsField) {
+  const std::string path = tmp("bad-map.json");
+  hexplan::io::write_file_atomic(path, R"({"format": "hexplan.map/1", "points": [[0, 0], [1e9, 0]]})");
+  const Result r = run("plan --map " + path + " --method tripod");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("map.points[1][0]: must be in [-1000, 1000], got 1e+09"), std::string::npos) << r.out;
+}
+
+TEST(Cli, PlanWritesJsonAndASummaryAndCheckAcceptsIt) {
+  const std::string path = tmp("plan.json");
+  const Result r = run("plan --map segmented --method free-gait --broken 4 --out " + path);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("free-gait on segmented (seed 1): "), std::string::npos) << r.out;
+  const auto j = hexplan::io::parse_json(hexplan::io::read_file(path));
+  EXPECT_EQ(j["format"], "hexplan.plan/1");
+  EXPECT_EQ(j["broken_legs"], hexplan::io::json::array({4}));
+  EXPECT_EQ(j["params"]["bm_min"], 0.05);
+  const Result ok = run("check " + path);
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_NE(ok.out.find("valid: "), std::string::npos);
+}
+
+TEST(Cli, CheckReportsEachViolationWithStepAndLeg) {
+  const std::string path = tmp("plan2.json");
+  ASSERT_EQ(run("plan --map flat --method tripod --out " + path).code, 0);
+  auto j = hexplan::io::parse_json(hexplan::io::read_file(path));
+  // Declare L2 broken in a plan where it walks: every state with L2 down violates.
+  j["broken_legs"] = hexplan::io::json::array({2});
+  const std::string bad = tmp("plan2-bad.json");
+  hexplan::io::write_file_atomic(bad, j.dump());
+  const Result r = run("check " + bad);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("step 0, leg L2: broken leg is on the ground"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("invalid: "), std::string::npos);
+}
+
+TEST(Cli, MapRandomListsThePointsAndIsReproducible) {
+  const Result a = run("map random --count 25 --seed 9");
+  const Result b = run("map random --count 25 --seed 9");
+  ASSERT_EQ(a.code, 0);
+  EXPECT_EQ(a.out, b.out);
+  const auto j = hexplan::io::parse_json(a.out);
+  EXPECT_EQ(j["points"].size(), 25u);
+  EXPECT_FALSE(j.contains("random"));
+}
+
+TEST(Cli, ParamsAndMethodsListTheRegistry) {
+  const Result p = run("params --json");
+  ASSERT_EQ(p.code, 0);
+  const auto j = hexplan::io::parse_json(p.out);
+  bool found = false;
+  for (const auto& e : j)
+    if (e["name"] == "n_samp") {
+      found = true;
+      EXPECT_EQ(e["default"], 500);
+      EXPECT_EQ(e["unit"], "count");
+    }
+  EXPECT_TRUE(found);
+  const Result m = run("methods");
+  EXPECT_NE(m.out.find("sliding-mcts"), std::string::npos);
+  EXPECT_NE(m.out.find("fast-mcts-expert"), std::string::npos);
+}

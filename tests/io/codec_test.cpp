@@ -1,1 +1,111 @@
+// JSON codecs: errors that name the field, depth limits, round trips.
+#include "io/files.h"
+#include "io/json_codec.h"
+#include "plan/planner.h"
+
 #include <gtest/gtest.h>
+
+using namespace hexplan;
+using io::json;
+
+namespace {
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+json minimal_map() { return json::parse(R"({"format": "hexplan.map/1", "name": "m", "points": [[1, 0], [2, 0.5]]})"); }
+}  // namespace
+
+TEST(MapCodec, ErrorsNameTheField) {
+  json m = minimal_map();
+  m["points"][1][0] = "x";
+  EXPECT_EQ(error_of([&] { io::map_from_json(m); }), "map.points[1][0]: must be a number");
+  m = minimal_map();
+  m["points"][0] = {50000, 0};
+  EXPECT_EQ(error_of([&] { io::map_from_json(m); }), "map.points[0][0]: must be in [-1000, 1000], got 50000");
+  m = minimal_map();
+  m["regions"] = json::array({{{"shape", "triangle"}}});
+  EXPECT_EQ(error_of([&] { io::map_from_json(m); }),
+            "map.regions[0].shape: must be \"rect\", \"polygon\" or \"circle\", got \"triangle\"");
+  m = minimal_map();
+  m["goal"] = {{"x", 0}, {"y", 0}};
+  EXPECT_EQ(error_of([&] { io::map_from_json(m); }), "map.goal: must be at least 0.01 m from the start");
+  m = minimal_map();
+  m["resolution"] = 0.001;
+  EXPECT_EQ(error_of([&] { io::map_from_json(m); }), "map.resolution: must be in [0.01, 1], got 0.001");
+  m = minimal_map();
+  m["regions"] = json::array({{{"shape", "rect"}, {"min", {-900, -900}}, {"max", {900, 900}}}});
+  EXPECT_NE(error_of([&] { io::map_from_json(m); }).find("map.regions: resolve to more than 200000 footholds"),
+            std::string::npos);
+  m = minimal_map();
+  m["format"] = "hexplan.map/2";
+  EXPECT_EQ(error_of([&] { io::map_from_json(m); }), "map.format: must be \"hexplan.map/1\"");
+}
+
+TEST(JsonParse, RejectsDeepNestingAndBadText) {
+  std::string deep(100, '[');
+  deep += std::string(100, ']');
+  EXPECT_EQ(error_of([&] { io::parse_json(deep, "body"); }), "body: is nested deeper than 32 levels");
+  EXPECT_NE(error_of([&] { io::parse_json("{\"a\": 1e400}", "body"); }).find("body: is not valid JSON"), std::string::npos);
+  EXPECT_NE(error_of([&] { io::parse_json("{", "body"); }).find("body: is not valid JSON"), std::string::npos);
+}
+
+TEST(ParamsCodec, UnknownOutOfRangeAndNonNumbers) {
+  EXPECT_EQ(error_of([] { io::params_from_json(json{{"nsamp", 3}}); }),
+            "params.nsamp: is not a known parameter (see GET /api/params)");
+  EXPECT_EQ(error_of([] { io::params_from_json(json{{"n_samp", 0}}); }),
+            "params.n_samp: parameter n_samp = 0 is out of range [1, 100000]");
+  EXPECT_EQ(error_of([] { io::params_from_json(json{{"n_samp", 2.5}}); }),
+            "params.n_samp: parameter n_samp must be a whole number, got 2.5");
+  EXPECT_EQ(error_of([] { io::params_from_json(json{{"bm_min", "0.1"}}); }), "params.bm_min: must be a number");
+  EXPECT_DOUBLE_EQ(io::params_from_json(json{{"bm_min", 0.1}}).bm_min, 0.1);
+}
+
+TEST(BrokenLegs, ParsedFromJsonAndText) {
+  EXPECT_EQ(io::broken_from_json(json::array({2, 5})), leg_bit(1) | leg_bit(4));
+  EXPECT_EQ(io::broken_from_text("2,5"), leg_bit(1) | leg_bit(4));
+  EXPECT_EQ(error_of([] { io::broken_from_json(json::array({7})); }), "broken_legs[0]: must be in [1, 6], got 7");
+  EXPECT_EQ(error_of([] { io::broken_from_json(json::array({2, 2})); }), "broken_legs[1]: leg 2 is listed twice");
+  EXPECT_EQ(error_of([] { io::broken_from_text("0"); }), "--broken: leg numbers are 1-6 separated by commas, got \"0\"");
+}
+
+TEST(PlanCodec, RoundTripKeepsEveryState) {
+  PlanRequest rq;
+  rq.map = io::load_map("hole");
+  rq.method = Method::FreeGait;
+  rq.broken = leg_bit(4);
+  const Plan plan = make_plan(rq);
+  const json j = io::plan_to_json(plan);
+  const Plan back = io::plan_from_json(j);
+  ASSERT_EQ(back.states.size(), plan.states.size());
+  EXPECT_EQ(back.broken, plan.broken);
+  EXPECT_EQ(back.method, plan.method);
+  EXPECT_EQ(back.result.steps, plan.result.steps);
+  for (std::size_t k = 0; k < plan.states.size(); ++k) {
+    EXPECT_EQ(back.states[k].feet, plan.states[k].feet);
+    EXPECT_EQ(back.states[k].contact, plan.states[k].contact);
+    EXPECT_EQ(back.states[k].support, plan.states[k].support);
+  }
+  EXPECT_EQ(io::plan_to_json(back).dump(), j.dump());
+  EXPECT_EQ(j["states"][0]["support"], nullptr);
+  EXPECT_EQ(j["broken_legs"], json::array({5}));
+}
+
+TEST(Maps, BuiltInMapsLoadAndRandomFieldsExpand) {
+  const std::vector<std::string> names = io::builtin_map_names();
+  const std::vector<std::string> expected = {"bricks", "flat", "hole", "random-300", "random-350", "random-400",
+                                             "segmented", "trenches"};
+  EXPECT_EQ(names, expected);
+  for (const std::string& n : names) EXPECT_NO_THROW(io::load_map(n)) << n;
+  MapSpec m = io::load_map("random-350");
+  ASSERT_TRUE(m.random.has_value());
+  expand_random(m);
+  EXPECT_EQ(m.points.size(), 350u);
+  EXPECT_EQ(error_of([] { io::load_map("nope"); }),
+            "--map: no built-in map \"nope\" (built-in: bricks, flat, hole, random-300, random-350, random-400, "
+            "segmented, trenches)");
+}

@@ -1,0 +1,5 @@
+add_executable(bench_tests bench_test.cpp)
+target_link_libraries(bench_tests PRIVATE hexplan_cli GTest::gtest_main hexplan_warnings)
+target_compile_definitions(bench_tests PRIVATE HEXPLAN_BINARY="$<TARGET_FILE:hexplan>")
+add_dependencies(bench_tests hexplan)
+gtest_discover_tests(bench_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXPLAN_ROOT=${HEXPLAN_SOURCE_ROOT}")
