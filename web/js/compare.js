@@ -84,6 +84,7 @@ export class Compare {
       e.status = 'error'; e.error = err.message; e.done = true;
     }
     if (gen === this.generation) { this.render(); this.ctx.changed(); }
+    this.ctx.changed();
   }
 
   renderProgress(e) {
@@ -115,20 +116,22 @@ export class Compare {
   table() {
     const t = document.createElement('table');
     t.className = 'compare';
-    const cols = [['method', null], ['advance m', (r) => r.advance, 'max'], ['steps', (r) => r.steps], ['m/step', (r) => r.avg_step_length, 'max'],
-      ['margin m', (r) => r.mean_margin, 'max'], ['time s', (r) => r.planning_time_s, 'min'], ['nodes', (r) => r.nodes]];
+    const cols = [['method', null], ['adv. m', (r) => r.advance, 'max'], ['steps', (r) => r.steps], ['m/step', (r) => r.avg_step_length, 'max'],
+      ['SM m', (r) => r.mean_margin, 'max'], ['time s', (r) => r.planning_time_s, 'min'], ['nodes', (r) => r.nodes]];
     const head = document.createElement('tr');
     for (const [name] of cols) { const th = document.createElement('th'); th.textContent = name; head.appendChild(th); }
     t.appendChild(head);
     const done = this.entries.filter((e) => e.result);
     for (const e of this.entries) {
       const tr = document.createElement('tr');
+      tr.dataset.method = e.method;
       cols.forEach(([name, get, best]) => {
         const td = document.createElement('td');
         if (!get) { td.textContent = e.method + (e.result && e.result.reached_goal ? ' ✓' : ''); td.style.color = COMPARE_COLOURS[e.method]; }
         else if (e.result) {
           const v = get(e.result);
           td.textContent = Number.isInteger(v) ? String(v) : Number(v).toFixed(name === 'time s' ? 3 : 2);
+          td.dataset.col = name;
           if (best && done.length > 1) {
             const vals = done.map((d) => get(d.result));
             const b = best === 'max' ? Math.max(...vals) : Math.min(...vals);

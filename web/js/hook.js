@@ -83,6 +83,11 @@ export function installHook(app, parts) {
     bench,
     // Geometry helpers (read-only): where things are drawn, in CSS px of their canvas.
     mapToScreen: (x, y) => parts.view.w2s(x, y),
+    treeNode: (id) => {
+      const tv = treeView;
+      if (!tv.store.has(id) || !tv.store.inScope[id]) return null;
+      return [tv.px(id) / tv.dpr, tv.py(id) / tv.dpr];
+    },
     gaitCell: (k, leg) => {
       const g = gait.geometry();
       return [30 + (k - 0.5) * g.cw, 6 + (leg - 0.5) * g.rh];

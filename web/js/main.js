@@ -54,6 +54,7 @@ const run = new RunController({
 const treeView = new TreeView($('#tree-view'), run.tree);
 app.run = run;
 treeView.onSelect = (id) => selectNode(id);
+treeView.onDrawn = () => updateTreeStats();
 
 const editor = new Editor(view, app.doc, {
   message: (t, kind) => toast(t, kind),
@@ -558,7 +559,7 @@ function updateTreeStats() {
   const lay = treeView.lay;
   const r = run.run;
   $('#tree-stats').textContent = t.count
-    ? `${fmtCount(t.count)} nodes · root ${t.root}${lay ? ` · ${fmtCount(lay.nodes)} shown` : ''}${r ? ` · iteration ${run.iterations}` : ''}`
+    ? `${fmtCount(t.count)} nodes · root ${t.root}${lay ? ` · ${fmtCount(lay.nodes)} shown` : ''}${r ? ` · iteration ${r.progress ? r.progress.iterations : run.iterations}` : ''}`
     : '';
   $('#value-range').textContent = Number.isFinite(t.vmin) ? `value ${t.vmin.toFixed(2)} … ${t.vmax.toFixed(2)}` : 'value';
   $('#phase-next').disabled = !run.phasesPending;
@@ -592,7 +593,8 @@ function selectNode(id) {
   const n = run.tree.node(id);
   if (!n) { $('#node-info').textContent = ''; view.invalidate(); return; }
   const t = run.tree;
-  const legs = n.support.split('').map((c, i) => `L${i + 1} ${c === '1' ? 'support' : 'swing'}`).join(', ');
+  const broken = currentBroken();
+  const legs = n.support.split('').map((c, i) => `L${i + 1} ${c === '1' ? 'support' : broken.has(i + 1) ? 'broken' : 'swing'}`).join(', ');
   $('#node-info').textContent =
     `node ${n.id}   parent ${n.parent ?? '—'}   depth ${n.depth}   children ${n.children}\n` +
     `visits ${n.visits}   value ${fmt(n.value, 4)}\n` +

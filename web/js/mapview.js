@@ -137,8 +137,8 @@ export class MapView {
       }
     }
     // explicit points
-    const rpt = Math.max(1.5, Math.min(4, 0.025 * this.scale));
-    ctx.fillStyle = '#2b3440';
+    const rpt = Math.max(2.2, Math.min(4, 0.03 * this.scale));
+    ctx.fillStyle = '#1d3557';
     ctx.beginPath();
     const listed = this.doc.randomPoints ? m.points.concat(this.doc.randomPoints) : m.points;
     for (const q of listed) {

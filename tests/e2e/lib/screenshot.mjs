@@ -14,7 +14,7 @@ export const BASELINES = path.join(HERE, '..', 'baselines');
 export const ARTIFACTS = path.join(HERE, '..', 'artifacts');
 
 // Elements whose text depends on timing are masked out of every screenshot.
-export const VOLATILE = ['#progress-text', '#metrics', '#toast', '#coords'];
+export const VOLATILE = ['#progress-text', '#metrics', '#toast', '#coords', '#run-id'];
 
 export async function expectScreenshot(page, name, { clip, locator, maxDiffRatio = 0.004, threshold = 0.12 } = {}) {
   const mask = VOLATILE.map((s) => page.locator(s));

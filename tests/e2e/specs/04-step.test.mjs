@@ -26,6 +26,13 @@ test('step mcts 10 iterations, then one phase by phase', async () => {
     assert.equal(s.committedSteps, 0);
     await page.waitForTimeout(300);
     await expectScreenshot(page, 'tree-mcts-10', { locator: page.getByTestId('tree-view') });
+    // click a node: its numbers show, and it is marked on the map
+    const box = await page.getByTestId('tree-view').boundingBox();
+    const [nx, ny] = await page.evaluate(() => window.hexplan.treeNode(5));
+    await page.mouse.click(box.x + nx, box.y + ny);
+    assert.equal((await state(page)).tree.selected, 5);
+    assert.match(await page.textContent('#node-info'), /node 5 +parent 0 +depth 1/);
+    assert.match(await page.textContent('#node-info'), /visits 1 +value 1\.0000/);
 
     // Step 1: the phases come one at a time
     await page.getByTestId('step-button').click();
