@@ -48,6 +48,7 @@ export function installHook(app, parts) {
       const buildMs = performance.now() - t0;
       treeView.autoFit = true;
       treeView.layKey = '';
+      treeView.forceLayout = true;
       const l0 = performance.now();
       treeView.ensureLayout();
       const layoutMs = performance.now() - l0;
@@ -69,6 +70,7 @@ export function installHook(app, parts) {
         treeView.draw();
         grow.push(performance.now() - g0);
       }
+      treeView.forceLayout = false;
       times.sort((a, b) => a - b);
       grow.sort((a, b) => a - b);
       return {

@@ -544,6 +544,7 @@ function updateRunUi() {
     metrics.textContent = '';
   }
   if (!r || r.mode !== 'step') $('#caption').innerHTML = defaultCaption();
+  treeView.emptyText = r && !methods.isSearch(r.method) ? `${r.method} is a gait: it does not search, so there is no tree.` : '';
   for (const b of $$('#shape-list button, #tools-panel > .row button')) if (b.id !== 'undo' && b.id !== 'redo') b.disabled = active;
   $('#map-select').disabled = active;
   $('#random-go').disabled = active;
@@ -618,8 +619,8 @@ function updatePlayback() {
   if (document.activeElement !== slider || player.playing) slider.value = String(player.t);
   const k = player.step;
   const states = currentStates();
-  const st = states && states[Math.min(k, states.length - 1)];
-  $('#step-label').textContent = n ? `step ${k} / ${n}${st ? ` · x ${fmt(st.body[0], 2)} m` : ''}` : 'step 0 / 0';
+  const pose = n && states ? poseAt(states, currentRobot(), player.t, currentBroken()) : null;
+  $('#step-label').textContent = n ? `step ${k} / ${n}${pose ? ` · x ${fmt(pose.body[0], 2)} m` : ''}` : 'step 0 / 0';
   $('#play').textContent = player.playing ? '▮▮' : '▶';
   $('#play').disabled = n === 0;
   $('#prev-step').disabled = n === 0;

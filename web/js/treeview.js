@@ -58,6 +58,8 @@ export class TreeView {
     requestAnimationFrame(() => { this.pending = false; this.draw(); });
   }
   setScope(s) { this.scope = s; this.layKey = ''; this.autoFit = true; this.invalidate(); }
+  set emptyText(t) { if (t !== this._emptyText) { this._emptyText = t; this.invalidate(); } }
+  get emptyText() { return this._emptyText; }
   fit() { this.autoFit = true; this.invalidate(); }
 
   topNode() {
@@ -68,9 +70,19 @@ export class TreeView {
   ensureLayout() {
     const key = this.store.structVersion + ':' + this.scope + ':' + this.topNode();
     if (key !== this.layKey || !this.lay) {
-      this.lay = this.store.layout(this.topNode());
-      this.layKey = key;
-      this.stats.layoutMs = this.lay.ms;
+      // While a big tree streams in, lay it out at most every 120 ms (the nodes added in
+      // between appear with the next layout); pan, zoom and value changes redraw at once.
+      const now = performance.now();
+      const sameTop = this.lay && this.lay.top === this.topNode() && this.layScope === this.scope;
+      if (sameTop && this.store.count > 20000 && now - (this.layAt || 0) < 120 && !this.forceLayout) {
+        if (!this.relayTimer) this.relayTimer = setTimeout(() => { this.relayTimer = null; this.invalidate(); }, 130);
+      } else {
+        this.lay = this.store.layout(this.topNode());
+        this.layKey = key;
+        this.layAt = now;
+        this.layScope = this.scope;
+        this.stats.layoutMs = this.lay.ms;
+      }
     }
     if (this.autoFit) this.doFit();
     return this.lay;
@@ -195,7 +207,7 @@ export class TreeView {
     const ctx = this.ctx;
     ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
     ctx.fillStyle = '#8a94a3'; ctx.font = '12px "DejaVu Sans", sans-serif'; ctx.textAlign = 'center';
-    ctx.fillText('No search tree yet: run or step a search method.', this.w / 2, this.h / 2);
+    ctx.fillText(this.emptyText || 'No search tree yet: run or step a search method.', this.w / 2, this.h / 2);
     ctx.textAlign = 'left';
   }
 

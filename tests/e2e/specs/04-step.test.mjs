@@ -74,3 +74,42 @@ test('fast-mcts in step mode shows its master branch', async () => {
     await app.close();
   }
 });
+
+test('pause, resume and cancel a running search', async () => {
+  const app = await openApp('map=random-300&method=sliding-mcts&seed=1&params=n_samp:5000');
+  try {
+    const { page, errors } = app;
+    await page.getByTestId('run-button').click();
+    await waitState(page, (s) => s.status === 'running' && s.run && s.run.id);
+    await page.getByTestId('pause-button').click();
+    let s = await waitState(page, (s) => s.status === 'paused');
+    assert.equal(await page.getByTestId('pause-button').textContent(), 'Resume');
+    assert.equal((await api('GET', `/api/runs/${s.run.id}`)).body.status, 'paused');
+    await page.getByTestId('pause-button').click();
+    s = await waitState(page, (s) => s.status === 'running');
+    assert.equal((await api('GET', `/api/runs/${s.run.id}`)).body.status, 'running');
+    await page.getByTestId('cancel-button').click();
+    s = await waitState(page, (s) => s.status === 'finished' && s.run.result);
+    assert.equal(s.run.result.status, 'cancelled');
+    assert.match(await page.getByTestId('metrics').textContent(), /cancelled/);
+    assert.deepEqual(errors, []);
+  } finally {
+    await app.close();
+  }
+});
+
+test('a gait steps one transition per iteration', async () => {
+  const app = await openApp('map=flat&method=tripod&seed=1');
+  try {
+    const { page, errors } = app;
+    await page.click('#step-10');
+    const s = await waitState(page, (s) => s.status !== 'running' && s.iterations === 10 && s.gaitColumns === 10);
+    assert.equal(s.committedSteps, 10);
+    // the tripod alternates its two tripods
+    assert.deepEqual(s.gait[0].slice(0, 4), s.gait[0][0] === 'swing' ? ['swing', 'support', 'swing', 'support'] : ['support', 'swing', 'support', 'swing']);
+    assert.deepEqual(errors, []);
+    await page.getByTestId('cancel-button').click();
+  } finally {
+    await app.close();
+  }
+});
