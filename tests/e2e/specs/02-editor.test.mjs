@@ -70,6 +70,14 @@ test('draw footholds and a hole, save, reload, see them', async () => {
     assert.equal(onServer.status, 200);
     assert.equal(onServer.body.points.length, 5);
     assert.equal(onServer.body.holes.length, 1);
+    // a reload opens it again from the URL
+    assert.match(await page.evaluate(() => location.hash), new RegExp(`map=${NAME}`));
+    await page.reload();
+    await page.waitForFunction(() => window.hexplan && window.hexplan.state.ready);
+    s = await state(page);
+    assert.equal(s.map.name, NAME);
+    assert.equal(s.map.points, 5);
+    assert.equal(s.map.holes, 1);
     assert.deepEqual(errors, []);
   } finally {
     await app.close();
