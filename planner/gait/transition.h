@@ -20,12 +20,12 @@ namespace hexplan {
 // (broken, or an environmental fault leg) has kNoFoothold and a virtual foothold at its
 // nominal position, moving with the body. Yaw is constant during a run (planar model).
 struct HexState {
-  Vec2 body = Vec2::Zero();                    // body centre = COG, world frame, m
-  std::array<FootholdId, kLegs> foot{};        // foothold per leg, or kNoFoothold
+  Vec2 body = Vec2::Zero();              // body centre = COG, world frame, m
+  double step = 0;                       // m, body displacement of the transition that reached it
+  double advance = 0;                    // m, progress along the start-to-goal direction
+  double margin = 0;                     // m, SM of the COG over the feet on the ground
+  std::array<FootholdId, kLegs> foot{};  // foothold per leg, or kNoFoothold
   LegMask support = 0;  // support state of the transition that reached this state (0: start)
-  double step = 0;      // m, body displacement of that transition
-  double advance = 0;   // m, progress along the start-to-goal direction
-  double margin = 0;    // m, SM of the COG over the feet on the ground
 
   LegMask contact() const {
     LegMask m = 0;

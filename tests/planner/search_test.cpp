@@ -4,6 +4,7 @@
 #include "search/fast_mcts.h"
 #include "search/sliding_mcts.h"
 #include "search/standard_mcts.h"
+#include "gait/transition.h"
 
 #include <gtest/gtest.h>
 
@@ -215,4 +216,20 @@ TEST(SearchCore, AllDeadEndsMakeTheRunStuck) {
   EXPECT_EQ(sliding.status(), SearchStatus::Stuck);
   EXPECT_EQ(sliding.committed().back().pos, 2);  // the wall's children are dead ends
   EXPECT_EQ(sliding.reason(), "every child of the sliding root is a dead end");
+}
+
+TEST(Tree, AMillionHexapodNodesFitIn512MiB) {
+  // A node holds its state (body, six foothold ids, support state, step, advance, margin)
+  // and its links and statistics: sizeof(TreeNode<HexState>) bytes, untried successors
+  // aside (they live in a pool released once a node is fully expanded).
+  EXPECT_EQ(sizeof(HexState), 80u);  // 16-byte aligned (Eigen::Vector2d)
+  EXPECT_EQ(sizeof(TreeNode<HexState>), 128u);
+  Tree<HexState> tree;
+  HexState s;
+  tree.add_root(s);
+  for (std::uint32_t i = 1; i < 1000000; ++i) tree.add_child((i - 1) / 8, s, 0);
+  EXPECT_EQ(tree.size(), 1000000u);
+  EXPECT_LT(tree.bytes(), 512u << 20);
+  EXPECT_EQ(tree[9].parent, 1u);
+  EXPECT_EQ(tree[1].children, 8);
 }
