@@ -7,7 +7,6 @@ import { MapDoc, emptyMap, validateMap, validName, describeShape, distToSegment 
 import { MapView } from './mapview.js';
 import { Editor } from './editor.js';
 import { robotFrom, nominalFeet, legFrame, standProblem, LEGS } from './geom.js';
-import { drawRobot, drawGhostBody, linePath, LEG_COLOURS } from './robotdraw.js';
 import { RunController, NONE } from './run.js';
 import { TreeView } from './treeview.js';
 import { GaitChart, gaitFromStates } from './gaitchart.js';
@@ -16,6 +15,7 @@ import { MethodPanel } from './methodpanel.js';
 import { Compare, summary } from './compare.js';
 import { readUrl, writeUrl } from './urlstate.js';
 import { installHook } from './hook.js';
+import { installMapLayers } from './maplayers.js';
 
 const DEFAULT_MAP = 'hole';
 
@@ -73,100 +73,20 @@ const compare = new Compare({ methods: $('#compare-methods'), grid: $('#compare-
   message: (t, k) => toast(t, k),
 });
 
-// ---- map layers (drawn in this order over the terrain) ---------------------------------
-view.addLayer((ctx, v) => {
-  // compare paths
-  for (const p of compare.paths()) {
-    linePath(ctx, v, p.points);
-    ctx.strokeStyle = p.colour; ctx.lineWidth = 2; ctx.globalAlpha = 0.8; ctx.stroke(); ctx.globalAlpha = 1;
-  }
-});
-view.addLayer((ctx, v) => {
-  const states = currentStates();
-  if (!states || !states.length) return;
-  if (app.layers.footprints) {
-    for (let k = 0; k < states.length; k++) {
-      const s = states[k];
-      for (let i = 0; i < LEGS; i++) {
-        if (!s.contact[i]) continue;
-        const [x, y] = v.w2s(s.feet[i][0], s.feet[i][1]);
-        ctx.beginPath(); ctx.arc(x, y, 2.5, 0, Math.PI * 2);
-        ctx.strokeStyle = LEG_COLOURS[i]; ctx.globalAlpha = 0.6; ctx.lineWidth = 1; ctx.stroke();
-      }
-    }
-    ctx.globalAlpha = 1;
-  }
-  if (app.layers.path) {
-    linePath(ctx, v, states.map((s) => s.body));
-    ctx.strokeStyle = '#37474f'; ctx.lineWidth = 1.5; ctx.stroke();
-    for (const s of states) {
-      const [x, y] = v.w2s(s.body[0], s.body[1]);
-      ctx.fillStyle = '#37474f'; ctx.fillRect(x - 1.5, y - 1.5, 3, 3);
-    }
-  }
-});
-view.addLayer((ctx, v) => {
-  if (!app.layers.ghosts || !app.ghosts.length) return;
-  const robot = currentRobot();
-  app.ghosts.forEach((g, gi) => {
-    const fresh = gi === app.ghosts.length - 1;
-    const alpha = fresh ? 0.9 : 0.25;
-    linePath(ctx, v, g.points);
-    ctx.strokeStyle = '#7b1fa2'; ctx.globalAlpha = alpha; ctx.lineWidth = fresh ? 2 : 1; ctx.setLineDash([4, 3]); ctx.stroke(); ctx.setLineDash([]);
-    ctx.globalAlpha = 1;
-    if (fresh) {
-      g.points.forEach((p, k) => { if (k) drawGhostBody(ctx, v, robot, p[0], p[1], 0, '#7b1fa2', 0.35); });
-      const e = g.points[g.points.length - 1];
-      const [x, y] = v.w2s(e[0], e[1]);
-      ctx.fillStyle = '#7b1fa2'; ctx.font = '10px "DejaVu Sans", sans-serif';
-      ctx.fillText(`rollout end ${fmt(g.advance, 2)} m`, x + 6, y - 6);
-    }
-  });
-});
-view.addLayer((ctx, v) => {
-  // the clicked tree node: its body position, and its ancestors' positions
-  const id = app.selectedNode;
-  if (id === NONE || !run.tree.has(id)) return;
-  const path = run.tree.pathFromRoot(id).filter((a) => run.tree.has(a));
-  linePath(ctx, v, path.map((a) => [run.tree.x[a], run.tree.y[a]]));
-  ctx.strokeStyle = 'rgba(173,20,87,0.85)'; ctx.lineWidth = 2; ctx.stroke();
-  const robot = currentRobot();
-  drawGhostBody(ctx, v, robot, run.tree.x[id], run.tree.y[id], 0, '#ad1457', 0.9);
-  const sup = run.tree.node(id).support;
-  for (let i = 0; i < LEGS; i++) {
-    const f = legFrame(robot, [run.tree.x[id], run.tree.y[id], 0], i);
-    const [x, y] = v.w2s(f.apex[0], f.apex[1]);
-    ctx.beginPath(); ctx.arc(x, y, 4, 0, Math.PI * 2);
-    ctx.fillStyle = sup[i] === '1' ? '#f2c200' : '#1b1b1b'; ctx.fill();
-    ctx.strokeStyle = '#ad1457'; ctx.lineWidth = 1; ctx.stroke();
-  }
-});
-view.addLayer((ctx, v) => {
-  const m = app.doc.map;
-  const robot = currentRobot();
-  // start pad and the markers
-  for (const f of nominalFeet(robot, [m.start.x, m.start.y, m.start.yaw || 0])) {
-    const [x, y] = v.w2s(f[0], f[1]);
-    ctx.beginPath(); ctx.arc(x, y, 4, 0, Math.PI * 2); ctx.strokeStyle = 'rgba(80,80,80,0.5)'; ctx.lineWidth = 1; ctx.stroke();
-  }
-  const [sx, sy] = v.w2s(m.start.x, m.start.y);
-  ctx.strokeStyle = '#1565c0'; ctx.lineWidth = 2;
-  ctx.beginPath(); ctx.arc(sx, sy, 8, 0, Math.PI * 2); ctx.stroke();
-  ctx.fillStyle = '#1565c0'; ctx.font = 'bold 10px "DejaVu Sans", sans-serif'; ctx.fillText('start', sx - 12, sy + Math.max(20, 1.25 * v.scale));
-  const [gx, gy] = v.w2s(m.goal.x, m.goal.y);
-  ctx.strokeStyle = '#2e7d32'; ctx.lineWidth = 2;
-  ctx.beginPath(); ctx.moveTo(gx, gy); ctx.lineTo(gx, gy - 22); ctx.stroke();
-  ctx.fillStyle = '#2e7d32'; ctx.beginPath(); ctx.moveTo(gx, gy - 22); ctx.lineTo(gx + 13, gy - 17); ctx.lineTo(gx, gy - 12); ctx.fill();
-  ctx.beginPath(); ctx.arc(gx, gy, 3, 0, Math.PI * 2); ctx.fill();
-  ctx.fillText('goal', gx - 10, gy + 14);
-  // the robot
-  const pose = currentPose();
-  drawRobot(ctx, v, pose, {
-    robot, broken: currentBroken(), bmMin: methods.value('bm_min') ?? 0.05,
-    sectors: app.layers.sectors, polygons: app.layers.polygons, hoverLeg: app.hoverLeg,
-    label: pose.margin !== undefined && Number.isFinite(pose.margin) ? `SM ${pose.margin.toFixed(3)} m` : '',
-  });
-  app.lastPose = pose;
+installMapLayers(view, {
+  comparePaths: () => compare.paths(),
+  states: () => currentStates(),
+  layers: app.layers,
+  ghosts: () => app.ghosts,
+  robot: () => currentRobot(),
+  tree: run.tree,
+  selectedNode: () => app.selectedNode,
+  map: () => app.doc.map,
+  pose: () => currentPose(),
+  broken: () => currentBroken(),
+  bmMin: () => methods.value('bm_min') ?? 0.05,
+  setLastPose: (p) => { app.lastPose = p; },
+  hoverLeg: () => app.hoverLeg,
 });
 
 // ---- state accessors ----------------------------------------------------------------------
