@@ -30,7 +30,8 @@ Rect Rect::inset(double left, double top, double right_, double bottom_) const {
 }
 
 int circle_segments(double radius_px) {
-  return std::clamp(static_cast<int>(std::ceil(2 * M_PI * radius_px / 3.0)), 10, 96);
+  if (radius_px <= 1.0) return 4;  // a dot: four sides are as round as one pixel gets
+  return std::clamp(static_cast<int>(std::ceil(2 * M_PI * radius_px / 3.0)), 7, 96);
 }
 
 void Canvas::clip(const Rect& r) {
@@ -40,13 +41,24 @@ void Canvas::clip(const Rect& r) {
 
 void Canvas::unclip() { clip_ = false; }
 
+// Shapes (texture null) join the last batch whenever its space, depth, stencil and clip
+// match, sampling the white texel of its atlas if it has one; text joins it when it uses
+// the same atlas or the batch has none yet (its shapes then move to the white texel). So a
+// picture is a handful of draw calls rather than one per text label.
 Batch& Canvas::batch(const std::shared_ptr<const AlphaTexture>& texture) {
   auto& bs = pic_.batches;
   if (!bs.empty()) {
     Batch& b = bs.back();
     const bool same_clip = b.clip == clip_ && (!clip_ || (b.clip_rect.x == clip_rect_.x && b.clip_rect.y == clip_rect_.y &&
                                                           b.clip_rect.w == clip_rect_.w && b.clip_rect.h == clip_rect_.h));
-    if (b.space == Space::Pixels && !b.depth && b.stencil == Stencil::Off && b.texture == texture && same_clip) return b;
+    if (b.space == Space::Pixels && !b.depth && b.stencil == Stencil::Off && same_clip) {
+      if (!texture || b.texture == texture) return b;
+      if (!b.texture) {
+        b.texture = texture;
+        for (Vertex& v : b.triangles) v.u = texture->white_u, v.v = texture->white_v;
+        return b;
+      }
+    }
   }
   Batch b;
   b.texture = texture;
@@ -54,6 +66,13 @@ Batch& Canvas::batch(const std::shared_ptr<const AlphaTexture>& texture) {
   b.clip_rect = clip_rect_;
   bs.push_back(std::move(b));
   return bs.back();
+}
+
+void Canvas::push(Batch& b, P p, Rgba c) {
+  if (b.texture)
+    push(b, p, c, b.texture->white_u, b.texture->white_v);
+  else
+    push(b, p, c, 0, 0);
 }
 
 void Canvas::push(Batch& b, P p, Rgba c, float u, float v) {

@@ -56,7 +56,8 @@ public:
 
 private:
   Batch& batch(const std::shared_ptr<const AlphaTexture>& texture);
-  void push(Batch& b, P p, Rgba c, float u = 0, float v = 0);
+  void push(Batch& b, P p, Rgba c);                    // a shape vertex
+  void push(Batch& b, P p, Rgba c, float u, float v);  // a textured vertex
 
   Picture& pic_;
   bool clip_ = false;

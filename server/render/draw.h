@@ -44,10 +44,12 @@ struct Vertex {
   Rgba color;
 };
 
-// An 8-bit coverage texture (a glyph atlas), rows top first.
+// An 8-bit coverage texture (a glyph atlas), rows top first. It holds one fully opaque
+// texel at (white_u, white_v), so that shapes can share a batch with text (one draw call).
 struct AlphaTexture {
   int width = 0, height = 0;
   std::vector<std::uint8_t> alpha;
+  float white_u = 0, white_v = 0;
 };
 
 enum class Space { Pixels, Camera };
@@ -70,6 +72,7 @@ struct Batch {
   bool depth = false;                            // depth test and write (Camera batches)
   Stencil stencil = Stencil::Off;
   std::shared_ptr<const AlphaTexture> texture;   // when set: colour x texture coverage
+                                                 // (untextured batches draw plain colour)
   bool clip = false;                             // restrict to clip_rect (scissor)
   Rect clip_rect;
   std::vector<Vertex> triangles;                 // three vertices per triangle

@@ -108,6 +108,11 @@ void draw(const Picture& pic, std::map<const AlphaTexture*, GLuint>& textures) {
   glEnableClientState(GL_COLOR_ARRAY);
   glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_MODULATE);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glEnable(GL_TEXTURE_2D);
+  glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+  AlphaTexture white;
+  white.width = white.height = 1;
+  white.alpha = {255};
   for (const Batch& b : pic.batches) {
     if (b.triangles.empty()) continue;
     GLint vp[4] = {0, 0, w, h};
@@ -137,8 +142,11 @@ void draw(const Picture& pic, std::map<const AlphaTexture*, GLuint>& textures) {
       glDepthMask(GL_FALSE);
     }
     set_stencil(b.stencil);
-    if (b.texture) {
-      GLuint& name = textures[b.texture.get()];
+    // Every batch samples a texture (untextured ones a 1x1 white one), so that all 2-D
+    // drawing uses one pipeline state: llvmpipe compiles a shader per state.
+    const AlphaTexture* tex = b.texture ? b.texture.get() : &white;
+    {
+      GLuint& name = textures[tex];
       if (!name) {
         glGenTextures(1, &name);
         glBindTexture(GL_TEXTURE_2D, name);
@@ -146,16 +154,10 @@ void draw(const Picture& pic, std::map<const AlphaTexture*, GLuint>& textures) {
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-        glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA, b.texture->width, b.texture->height, 0, GL_ALPHA, GL_UNSIGNED_BYTE,
-                     b.texture->alpha.data());
+        glTexImage2D(GL_TEXTURE_2D, 0, GL_ALPHA, tex->width, tex->height, 0, GL_ALPHA, GL_UNSIGNED_BYTE, tex->alpha.data());
       }
-      glEnable(GL_TEXTURE_2D);
       glBindTexture(GL_TEXTURE_2D, name);
-      glEnableClientState(GL_TEXTURE_COORD_ARRAY);
       glTexCoordPointer(2, GL_FLOAT, sizeof(Vertex), &b.triangles[0].u);
-    } else {
-      glDisable(GL_TEXTURE_2D);
-      glDisableClientState(GL_TEXTURE_COORD_ARRAY);
     }
     glVertexPointer(3, GL_FLOAT, sizeof(Vertex), &b.triangles[0].x);
     glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(Vertex), &b.triangles[0].color);
@@ -163,6 +165,7 @@ void draw(const Picture& pic, std::map<const AlphaTexture*, GLuint>& textures) {
   }
   set_stencil(Stencil::Off);
   glDisable(GL_TEXTURE_2D);
+  glDisableClientState(GL_TEXTURE_COORD_ARRAY);
   glDisable(GL_SCISSOR_TEST);
 }
 

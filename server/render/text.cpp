@@ -82,17 +82,23 @@ private:
       stbtt_PackEnd(&pc);
       if (ok) break;
     }
-    const float inv = 1.0f / static_cast<float>(tex->width);
+    // Two opaque rows under the packed glyphs: the white texel shapes sample.
+    const int side = tex->width;
+    tex->height = side + 2;
+    tex->alpha.resize(static_cast<std::size_t>(side) * static_cast<std::size_t>(side + 2), 255);
+    tex->white_u = 0.5f / static_cast<float>(side);
+    tex->white_v = (static_cast<float>(side) + 1.0f) / static_cast<float>(side + 2);
+    const float inv_w = 1.0f / static_cast<float>(tex->width), inv_h = 1.0f / static_cast<float>(tex->height);
     auto convert = [&](const stbtt_packedchar& c) {
       Glyph g;
       g.x0 = c.xoff;
       g.y0 = c.yoff;
       g.x1 = c.xoff + static_cast<float>(c.x1 - c.x0);
       g.y1 = c.yoff + static_cast<float>(c.y1 - c.y0);
-      g.u0 = static_cast<float>(c.x0) * inv;
-      g.v0 = static_cast<float>(c.y0) * inv;
-      g.u1 = static_cast<float>(c.x1) * inv;
-      g.v1 = static_cast<float>(c.y1) * inv;
+      g.u0 = static_cast<float>(c.x0) * inv_w;
+      g.v0 = static_cast<float>(c.y0) * inv_h;
+      g.u1 = static_cast<float>(c.x1) * inv_w;
+      g.v1 = static_cast<float>(c.y1) * inv_h;
       g.advance = c.xadvance;
       return g;
     };

@@ -91,7 +91,7 @@ TEST(Chart, BarsStandWhereTheirValuesSay) {
   int seen = 0;
   for (const Batch& b : pic.batches)
     for (const Vertex& v : b.triangles)
-      if (v.color == series_color(0) && !b.texture && seen++ < 6)
+      if (v.color == series_color(0) && seen++ < 6)
         x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
   ASSERT_LT(x0, x1);
   const Rgba mid = img.at(static_cast<int>((x0 + x1) / 2), static_cast<int>((y0 + y1) / 2));
