@@ -114,13 +114,16 @@ void draw_metrics(Canvas& cv, const Plan& plan, int step, const Rect& area, cons
   double key_w = 0;
   for (const auto& row : rows) key_w = std::max(key_w, text_width(row.first, st.px));
   const double line_h = st.px * 1.55;
+  const double value_x = area.x + st.px_of(18) + key_w, value_w = area.right() - st.px_of(8) - value_x;
   double y = area.y + st.px_title * 1.9 + line_h / 2;
   cv.clip(area);
   for (const auto& row : rows) {
     if (y > area.bottom()) break;
     cv.text(row.first, {area.x + st.px_of(8) + key_w, y}, {st.px, colors::muted, Align::Right, VAlign::Middle});
-    cv.text(row.second, {area.x + st.px_of(18) + key_w, y}, {st.px, colors::ink, Align::Left, VAlign::Middle});
-    y += line_h;
+    for (const std::string& line : wrap_text(row.second, st.px, value_w)) {
+      cv.text(line, {value_x, y}, {st.px, colors::ink, Align::Left, VAlign::Middle});
+      y += line_h;
+    }
   }
   cv.unclip();
 }

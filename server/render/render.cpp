@@ -31,11 +31,12 @@ void draw_sheet(Canvas& cv, const Plan& plan, int k, const Style& st) {
   const double band = big * 1.6 + st.px * 1.5;
   cv.fill_rect({0, 0, W, band}, rgb(243, 245, 248));
   cv.fill_rect({0, band - std::max(1.0, st.scale), W, std::max(1.0, st.scale)}, colors::grid);
-  cv.text(plan_title(plan), {st.px_of(12), big * 1.05}, {big, colors::ink, Align::Left, VAlign::Middle});
+  const double text_w = W - st.px_of(24);
+  cv.text(ellipsize(plan_title(plan), big, text_w), {st.px_of(12), big * 1.05}, {big, colors::ink, Align::Left, VAlign::Middle});
   const PlanResult& r = plan.result;
-  cv.text(std::string(status_name(r.status)) + ": advance " + fixed(r.advance, 2) + " m in " + std::to_string(r.steps) +
-              " steps" + (r.reason.empty() ? "" : " \u2014 " + r.reason),
-          {st.px_of(12), big * 1.6 + st.px * 0.55}, {st.px, colors::muted, Align::Left, VAlign::Middle});
+  const std::string summary = std::string(status_name(r.status)) + ": advance " + fixed(r.advance, 2) + " m in " +
+                              std::to_string(r.steps) + " steps" + (r.reason.empty() ? "" : " \u2014 " + r.reason);
+  cv.text(ellipsize(summary, st.px, text_w), {st.px_of(12), big * 1.6 + st.px * 0.55}, {st.px, colors::muted, Align::Left, VAlign::Middle});
   const double rest = H - band;
   const Rect top{0, band, W, rest * 0.62};
   draw_top_view(cv, plan, k, top, st, "Top view, " + step_text(plan, k));

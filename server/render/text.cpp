@@ -178,4 +178,65 @@ double text_width(const std::string& utf8, int pixel_size) {
   return w;
 }
 
+namespace {
+
+std::string encode_utf8(const std::u32string& cps) {
+  std::string out;
+  for (char32_t c : cps) {
+    if (c < 0x80) {
+      out += static_cast<char>(c);
+    } else if (c < 0x800) {
+      out += static_cast<char>(0xC0 | (c >> 6));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    } else if (c < 0x10000) {
+      out += static_cast<char>(0xE0 | (c >> 12));
+      out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    } else {
+      out += static_cast<char>(0xF0 | (c >> 18));
+      out += static_cast<char>(0x80 | ((c >> 12) & 0x3F));
+      out += static_cast<char>(0x80 | ((c >> 6) & 0x3F));
+      out += static_cast<char>(0x80 | (c & 0x3F));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string ellipsize(const std::string& utf8, int pixel_size, double max_width) {
+  if (text_width(utf8, pixel_size) <= max_width) return utf8;
+  std::u32string cps = decode_utf8(utf8);
+  const std::string dots = "\u2026";
+  while (!cps.empty()) {
+    cps.pop_back();
+    while (!cps.empty() && cps.back() == U' ') cps.pop_back();
+    const std::string t = encode_utf8(cps) + dots;
+    if (text_width(t, pixel_size) <= max_width) return t;
+  }
+  return "";
+}
+
+std::vector<std::string> wrap_text(const std::string& utf8, int pixel_size, double max_width) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::size_t i = 0;
+  while (i < utf8.size()) {
+    const std::size_t sp = utf8.find(' ', i);
+    const std::string word = utf8.substr(i, sp == std::string::npos ? std::string::npos : sp - i);
+    i = sp == std::string::npos ? utf8.size() : sp + 1;
+    const std::string candidate = line.empty() ? word : line + " " + word;
+    if (line.empty() || text_width(candidate, pixel_size) <= max_width) {
+      line = candidate;
+    } else {
+      lines.push_back(line);
+      line = word;
+    }
+    // A single word wider than the line is cut.
+    if (text_width(line, pixel_size) > max_width) line = ellipsize(line, pixel_size, max_width);
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  return lines;
+}
+
 }  // namespace hexplan::render

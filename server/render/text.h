@@ -6,6 +6,7 @@
 #include "render/draw.h"
 
 #include <string>
+#include <vector>
 
 namespace hexplan::render {
 
@@ -47,5 +48,10 @@ std::u32string decode_utf8(const std::string& text);
 
 // Advance width of a line of text, px (kerning included).
 double text_width(const std::string& utf8, int pixel_size);
+
+// Lines of at most max_width px, broken at spaces (a word longer than a line is cut).
+std::vector<std::string> wrap_text(const std::string& utf8, int pixel_size, double max_width);
+// The text, or as much of it as fits in max_width px followed by an ellipsis.
+std::string ellipsize(const std::string& utf8, int pixel_size, double max_width);
 
 }  // namespace hexplan::render

@@ -222,5 +222,24 @@ TEST(Text, Utf8DecodesAndUnknownCodePointsDrawAsQuestionMarks) {
   EXPECT_LT(a.cap_height, 12);
 }
 
+TEST(Text, WrapsAtSpacesAndEllipsizesWhatDoesNotFit) {
+  const std::string s = "stuck (the robot cannot stand: no support state is feasible)";
+  const double w = text_width("the robot cannot", 12);
+  const std::vector<std::string> lines = wrap_text(s, 12, w);
+  ASSERT_GE(lines.size(), 4u);
+  std::string joined;
+  for (const std::string& l : lines) {
+    EXPECT_LE(text_width(l, 12), w) << l;
+    joined += (joined.empty() ? "" : " ") + l;
+  }
+  EXPECT_EQ(joined, s);  // nothing lost, breaks only at spaces
+  EXPECT_EQ(wrap_text("short", 12, 500), std::vector<std::string>{"short"});
+  const std::string e = ellipsize(s, 12, 80);
+  EXPECT_LE(text_width(e, 12), 80);
+  EXPECT_EQ(e.substr(e.size() - 3), "\u2026");
+  EXPECT_EQ(s.rfind(e.substr(0, e.size() - 3), 0), 0u);  // a prefix of the text
+  EXPECT_EQ(ellipsize("fits", 12, 100), "fits");
+}
+
 }  // namespace
 }  // namespace hexplan::render::testing
