@@ -2,7 +2,7 @@
 # Shared by ./run and ./test: install what is missing (Debian 12, apt only), then
 # configure and build with CMake (Release) into build/.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 # Debian packages the build and the tests need. Only the missing ones are installed.
 APT_PACKAGES=(cmake g++ make pkg-config libeigen3-dev nlohmann-json3-dev libcpp-httplib-dev

@@ -244,6 +244,10 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   const Vec2 back = -motion_direction(next.body);
 
   // Candidate footholds of each swing leg, best kinematic margin first.
+  std::array<FootholdId, kLegs> occupied_ids;
+  int n_occupied = 0;
+  for (int j = 0; j < kLegs; ++j)
+    if (has_leg(s, j)) occupied_ids[n_occupied++] = x.foot[j];
   std::array<int, kLegs> swing{};
   int n_swing = 0;
   long product = 1;
@@ -262,7 +266,7 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     const Vec2 nominal = next.body + nominal_offset_[i];
     for (FootholdId id : scratch_ids_) {
       bool occupied = false;  // a support foot already stands there
-      for (int j = 0; j < kLegs; ++j) occupied = occupied || (has_leg(s, j) && x.foot[j] == id);
+      for (int j = 0; j < n_occupied; ++j) occupied = occupied || occupied_ids[j] == id;
       if (occupied) continue;
       const Vec2& p = terrain_.foothold(id);
       cand.push_back({id, ws.exit_distance(p, back), (p - nominal).norm()});
@@ -308,16 +312,20 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   // cannot beat the kept scores is skipped without computing its polygon (exactly the same
   // result as scoring it: the bound is padded by more than rounding).
   double sm_bound = std::numeric_limits<double>::infinity();
-  if (n_swing > 0) {
+  long combinations = 1;
+  for (int k = 0; k < n_swing; ++k) combinations *= size[k];
+  if (combinations > 1) {  // a single combination needs no bound
+    auto& rel = scratch_points_;
+    rel.clear();
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(s, i)) rel.push_back(by_leg[i] - next.body);
+    for (int k = 0; k < n_swing; ++k)
+      for (int c = 0; c < size[k]; ++c) rel.push_back(terrain_.foothold(scratch_candidates_[swing[k]][c].id) - next.body);
     constexpr int kDirections = 16;
     for (int u = 0; u < kDirections; ++u) {
-      const Vec2 dir(kBoundDirections[u][0], kBoundDirections[u][1]);
+      const double ux = kBoundDirections[u][0], uy = kBoundDirections[u][1];
       double h = -std::numeric_limits<double>::infinity();
-      for (int i = 0; i < kLegs; ++i)
-        if (has_leg(s, i)) h = std::max(h, dir.dot(by_leg[i] - next.body));
-      for (int k = 0; k < n_swing; ++k)
-        for (int c = 0; c < size[k]; ++c)
-          h = std::max(h, dir.dot(terrain_.foothold(scratch_candidates_[swing[k]][c].id) - next.body));
+      for (const Vec2& q : rel) h = std::max(h, ux * q.x() + uy * q.y());
       sm_bound = std::min(sm_bound, h);
     }
     sm_bound += 1e-9;

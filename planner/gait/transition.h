@@ -132,6 +132,7 @@ private:
   mutable std::array<std::vector<Candidate>, kLegs> scratch_candidates_;
   mutable std::vector<FootholdId> scratch_ids_;
   mutable std::vector<std::uint32_t> slot_buffer_;
+  mutable std::vector<Vec2> scratch_points_;
 };
 
 }  // namespace hexplan

@@ -327,7 +327,8 @@ std::vector<TreeNodeRecord> PlanRun::tree_records() const {
     r.parent = n.parent;
     r.depth = n.depth;
     r.visits = n.visits;
-    r.value = n.value;
+    // Standard MCTS keeps pass counts; its value is X = N_pass / N_visit, as the events say.
+    r.value = m.method == Method::Mcts ? (n.visits ? n.value / n.visits : 0.0) : n.value;
     r.step = n.state.step;
     r.advance = n.state.advance;
     r.support = n.state.support;
