@@ -1,0 +1,47 @@
+#pragma once
+// The socket layer under the routes: cpp-httplib's Server with our own per-connection
+// keep-alive loop (httplib 0.11 lets a subclass replace process_and_close_socket). It buys
+// three guarantees httplib alone does not give:
+//  - a request whose body is refused unread (chunked, compressed, wrong type, too large)
+//    gets `Connection: close` and its connection is closed, so the unread bytes can never
+//    be read as a second, smuggled request;
+//  - an idle keep-alive connection notices a stop within 50 ms (httplib waits out the
+//    whole keep-alive timeout), so the server stops within its 2 s budget;
+//  - a long response (an SSE stream) can ask whether its client has gone away.
+#include <Eigen/Core>  // before httplib.h (its <resolv.h> defines _res)
+
+#include <httplib.h>
+
+#include <atomic>
+#include <functional>
+
+namespace hexplan::http {
+
+// The connection the calling handler runs on; valid while a request is processed.
+struct Connection {
+  int fd = -1;
+  bool close_after = false;  // close the connection once the current response is written
+  // The client closed or reset the connection (poll POLLRDHUP, no waiting).
+  bool peer_gone() const;
+};
+
+// nullptr outside a request handler.
+Connection* current_connection();
+// Marks the current connection to close after this response (and says so in the header).
+void close_after_response(httplib::Response& res);
+
+class HardenedServer : public httplib::Server {
+public:
+  // Tells idle connections and stream loops to end; call before stop().
+  void begin_stop() { stopping_ = true; }
+  bool stopping() const { return stopping_; }
+  // Which requests may be answered with a part (a single Range); none without a filter.
+  void set_range_filter(std::function<bool(const httplib::Request&)> filter) { range_filter_ = std::move(filter); }
+
+private:
+  bool process_and_close_socket(socket_t sock) override;
+  std::function<bool(const httplib::Request&)> range_filter_;
+  std::atomic<bool> stopping_{false};
+};
+
+}  // namespace hexplan::http

@@ -1,0 +1,38 @@
+#pragma once
+// Every limit of the server in one place (docs/api.md "Limits" lists them). Tests may
+// lower some of them; `hexplan serve` uses the defaults.
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+
+namespace hexplan::http {
+
+struct Limits {
+  // Requests
+  std::size_t max_body_bytes = 1u << 20;  // bytes; larger bodies get 413
+  int max_json_depth = 32;                // nesting levels; deeper bodies get 400
+  int max_threads = 48;                   // HTTP worker threads: streams + API + idle keep-alive
+  int max_streams = 28;                   // open SSE streams; the next one gets 503 at once
+  // Runs
+  int max_active_runs = 4;           // runs not finished (running, paused, step mode); 5th: 429
+  int max_finished_runs = 32;        // finished runs kept (oldest dropped first)
+  std::chrono::seconds finished_ttl{30 * 60};  // finished runs are dropped after this
+  std::chrono::seconds idle_ttl{10 * 60};      // a paused run untouched this long is cancelled
+  int max_nodes = 2000000;           // cap on params.max_nodes
+  double max_time_s = 300;           // s, cap on params.time_limit_s (also its default)
+  int max_step_iterations = 10000;   // per POST /step
+  std::uint64_t retained_tree_nodes = 4000000;  // tree nodes kept over all finished runs
+  // Events
+  std::chrono::milliseconds batch_interval{50};  // SSE batches are flushed this often
+  std::chrono::milliseconds progress_interval{200};  // `progress` events while running
+  std::size_t log_events = 200000;           // events a run holds for Last-Event-ID resumes
+  std::size_t log_bytes = 32u << 20;         // bytes of those events
+  std::size_t finished_log_events = 5000;    // ... once the run has finished
+  std::size_t finished_log_bytes = 4u << 20;
+  std::size_t max_batch_bytes = 1u << 20;    // one SSE message carries at most this much
+  std::chrono::seconds heartbeat{2};         // an idle stream sends a comment this often
+  // Maps
+  std::size_t max_user_maps = 1000;  // saved maps in the user maps folder
+};
+
+}  // namespace hexplan::http

@@ -1,0 +1,41 @@
+// GET /api/health, /api/methods, /api/params; the maps: list, get, save, random.
+#include "http/server.h"
+#include "http/validation.h"
+
+namespace hexplan::http {
+
+void add_meta_routes(Context& ctx) {
+  HardenedServer& http = ctx.http;
+
+  http.Get("/api/health", guarded([&ctx](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, {{"status", "ok"}, {"version", "0.1"}, {"runs", ctx.runs.active()}, {"streams", ctx.streams.open()}});
+  }));
+  http.Get("/api/methods", guarded([](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, io::method_registry_json());
+  }));
+  http.Get("/api/params", guarded([](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, io::param_registry_json());
+  }));
+
+  http.Get("/api/maps", guarded([&ctx](const httplib::Request&, httplib::Response& res) {
+    send_json(res, 200, ctx.maps.list());
+  }));
+  http.Get(R"(/api/maps/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    const std::string name = req.matches[1];
+    const auto map = ctx.maps.find(name, "name");
+    if (!map) throw not_found("no built-in or saved map \"" + name + "\" (see GET /api/maps)");
+    send_json(res, 200, io::map_to_json(*map));
+  }));
+  http.Put(R"(/api/maps/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    const std::string name = req.matches[1];
+    check_map_name(name, "name");
+    const MapSpec map = io::map_from_json(parse_body(req, ctx.limits), "map");
+    const bool created = ctx.maps.save(name, map);
+    send_json(res, created ? 201 : 200, {{"name", name}, {"builtin", false}});
+  }));
+  http.Post("/api/maps/random", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    send_json(res, 200, io::map_to_json(parse_random_map(parse_body(req, ctx.limits, true))));
+  }));
+}
+
+}  // namespace hexplan::http

@@ -1,0 +1,395 @@
+#include "http/run.h"
+
+#include <cstdio>
+
+namespace hexplan::http {
+
+namespace {
+double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+constexpr auto kControlWait = std::chrono::seconds(2);  // bound on pause/resume acknowledgement
+constexpr auto kSlice = std::chrono::milliseconds(5);   // iterations per plan-lock hold
+}  // namespace
+
+const char* run_status_name(RunStatus s) {
+  switch (s) {
+    case RunStatus::Running: return "running";
+    case RunStatus::Paused: return "paused";
+    case RunStatus::Finished: return "finished";
+    case RunStatus::Cancelled: return "cancelled";
+    case RunStatus::Error: return "error";
+  }
+  return "error";
+}
+
+Run::Run(std::string id, RunSpec spec, const Limits& limits)
+    : id_(std::move(id)),
+      limits_(limits),
+      map_name_(spec.map_name),
+      step_mode_(spec.step_mode),
+      log_(limits.log_events, limits.log_bytes),
+      events_(log_),
+      method_(spec.request.method),
+      seed_(spec.request.seed),
+      params_(spec.request.params),
+      broken_(spec.request.broken),
+      touched_(Clock::now()) {
+  bool ended = false;
+  {
+    std::lock_guard<std::mutex> pl(plan_mu_);
+    run_ = std::make_unique<PlanRun>(std::move(spec.request), &events_);
+    events_.attach(run_.get());
+    progress_ = progress_json(run_->progress(), 0);
+    if (run_->finished()) end_locked();  // e.g. the robot cannot stand
+    ended = ended_;
+  }
+  if (!ended && !step_mode_) {
+    status_ = RunStatus::Running;
+    worker_ = std::thread(&Run::worker_loop, this);
+  }
+}
+
+Run::~Run() {
+  cancel_ = true;
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+  }
+  state_cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+RunStatus Run::status() const {
+  std::lock_guard<std::mutex> sl(state_mu_);
+  return status_;
+}
+
+bool Run::ended() const {
+  const RunStatus s = status();
+  return s == RunStatus::Finished || s == RunStatus::Cancelled || s == RunStatus::Error;
+}
+
+void Run::touch() {
+  std::lock_guard<std::mutex> sl(state_mu_);
+  touched_ = Clock::now();
+}
+
+Run::Clock::time_point Run::ended_at() const {
+  std::lock_guard<std::mutex> sl(state_mu_);
+  return ended_at_;
+}
+
+Run::Clock::time_point Run::last_touched() const {
+  std::lock_guard<std::mutex> sl(state_mu_);
+  return touched_;
+}
+
+std::uint64_t Run::retained_nodes() const {
+  std::lock_guard<std::mutex> sl(state_mu_);
+  return retained_;
+}
+
+json Run::summary(bool with_plan, bool with_tree) const {
+  json j = {{"id", id_},
+            {"method", method_info(method_).name},
+            {"map", map_name_},
+            {"mode", step_mode_ ? "step" : "run"},
+            {"seed", seed_},
+            {"params", io::params_to_json(params_)},
+            {"broken_legs", io::broken_to_json(broken_)}};
+  std::shared_ptr<const json> plan;
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    j["status"] = run_status_name(status_);
+    j["progress"] = progress_;
+    j["result"] = result_;
+    plan = plan_json_;
+  }
+  if (with_plan) j["plan"] = plan ? *plan : json(nullptr);
+  if (with_tree) {
+    std::vector<TreeNodeRecord> tree;
+    bool held = false;
+    {
+      std::lock_guard<std::mutex> pl(plan_mu_);
+      if (run_) {
+        tree = run_->tree_records();
+        held = true;
+      }
+    }
+    j["tree"] = held ? io::tree_to_json(tree) : json(nullptr);
+  }
+  return j;
+}
+
+// ---- iterating (plan lock held) ----
+
+bool Run::iterate_locked(bool verbose) {
+  events_.set_verbose(verbose);
+  const auto t0 = Clock::now();
+  const bool more = run_->iterate();
+  planning_ += Clock::now() - t0;
+  ++iterations_;
+  if (verbose) events_.iteration(iterations_);
+  return more;
+}
+
+void Run::publish_progress_locked() {
+  json p = progress_json(run_->progress(), seconds(planning_));
+  events_.progress(p);
+  std::lock_guard<std::mutex> sl(state_mu_);
+  progress_ = std::move(p);
+}
+
+void Run::end_locked() {
+  if (ended_) return;
+  ended_ = true;
+  events_.flush_updates();
+  final_plan_ = run_->plan();
+  final_root_ = run_->search_root() == kNoNode ? json(nullptr) : json(run_->search_root());
+  auto plan_json = std::make_shared<const json>(io::plan_to_json(final_plan_));
+  const json result = io::result_to_json(final_plan_.result);
+  const RunStatus status = final_plan_.result.status == PlanStatus::Cancelled ? RunStatus::Cancelled : RunStatus::Finished;
+  publish_progress_locked();
+  const std::uint64_t seq = events_.finished(run_status_name(status), result);
+  log_.close(seq);
+  log_.shrink(limits_.finished_log_events, limits_.finished_log_bytes);
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    status_ = status;
+    result_ = result;
+    plan_json_ = std::move(plan_json);
+    ended_at_ = Clock::now();
+    retained_ = run_->progress().tree_size;
+  }
+  state_cv_.notify_all();
+}
+
+void Run::cancel_locked() {
+  if (ended_) return;
+  run_->cancel();
+  run_->iterate();  // sees the flag: the run ends with status cancelled
+  end_locked();
+}
+
+void Run::fail_locked(const char* what) {
+  std::fprintf(stderr, "hexplan serve: run %s failed: %s\n", id_.c_str(), what);
+  ended_ = true;
+  json result = nullptr;
+  try {
+    if (run_) result = io::result_to_json(run_->plan().result);
+  } catch (...) {
+  }
+  if (!log_.closed()) {
+    events_.error("internal", "the planner failed on this run (see the server log)");
+    log_.close(events_.finished("error", result));
+  }
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    if (status_ == RunStatus::Running || status_ == RunStatus::Paused) {
+      status_ = RunStatus::Error;
+      result_ = result;
+      ended_at_ = Clock::now();
+    }
+  }
+  state_cv_.notify_all();
+}
+
+void Run::worker_loop() {
+  auto last_flush = Clock::now();
+  auto last_progress = last_flush;
+  std::unique_lock<std::mutex> pl(plan_mu_, std::defer_lock);
+  try {
+    while (true) {
+      pl.lock();
+      if (ended_) return;
+      if (cancel_) return cancel_locked();
+      if (pause_) {
+        events_.flush_updates();
+        publish_progress_locked();
+        log_.flush_now();
+        pl.unlock();
+        std::unique_lock<std::mutex> sl(state_mu_);
+        if (pause_) status_ = RunStatus::Paused;
+        state_cv_.notify_all();
+        state_cv_.wait(sl, [&] { return !pause_ || cancel_; });
+        continue;
+      }
+      const auto slice_end = Clock::now() + kSlice;
+      bool more = true;
+      do {
+        more = iterate_locked(false);
+      } while (more && !cancel_ && !pause_ && Clock::now() < slice_end);
+      if (!more) return end_locked();
+      const auto now = Clock::now();
+      if (now - last_flush >= limits_.batch_interval) {
+        events_.flush_updates();
+        last_flush = now;
+      }
+      if (now - last_progress >= limits_.progress_interval) {
+        publish_progress_locked();
+        last_progress = now;
+      }
+      pl.unlock();
+    }
+  } catch (const std::exception& e) {
+    if (!pl.owns_lock()) pl.lock();
+    fail_locked(e.what());
+  } catch (...) {
+    if (!pl.owns_lock()) pl.lock();
+    fail_locked("unknown exception");
+  }
+}
+
+// ---- controls ----
+
+void Run::cancel() {
+  cancel_ = true;
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    touched_ = Clock::now();
+  }
+  state_cv_.notify_all();  // wakes a paused worker
+  std::lock_guard<std::mutex> pl(plan_mu_);  // waits out the current slice or iteration
+  if (!ended_) cancel_locked();
+}
+
+void Run::pause() {
+  std::unique_lock<std::mutex> sl(state_mu_);
+  touched_ = Clock::now();
+  if (status_ != RunStatus::Running && status_ != RunStatus::Paused)
+    throw conflict("run " + id_ + " has ended (" + run_status_name(status_) + ")");
+  if (status_ == RunStatus::Paused) return;
+  pause_ = true;
+  state_cv_.wait_for(sl, kControlWait, [&] { return status_ != RunStatus::Running; });
+}
+
+void Run::resume() {
+  std::unique_lock<std::mutex> sl(state_mu_);
+  touched_ = Clock::now();
+  if (status_ != RunStatus::Running && status_ != RunStatus::Paused)
+    throw conflict("run " + id_ + " has ended (" + run_status_name(status_) + ")");
+  if (stepping_) throw conflict("run " + id_ + " is in a step request; resume when it returns");
+  if (status_ == RunStatus::Running) return;
+  pause_ = false;
+  status_ = RunStatus::Running;
+  if (!worker_.joinable()) worker_ = std::thread(&Run::worker_loop, this);
+  sl.unlock();
+  state_cv_.notify_all();
+}
+
+json Run::step(int n) {
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    touched_ = Clock::now();
+    if (status_ != RunStatus::Running && status_ != RunStatus::Paused)
+      throw conflict("run " + id_ + " has ended (" + run_status_name(status_) + ")");
+    if (status_ == RunStatus::Running) throw conflict("run " + id_ + " is running; pause it before stepping");
+    if (stepping_) throw conflict("run " + id_ + " is already in a step request");
+    stepping_ = true;
+  }
+  std::uint64_t done = 0;
+  {
+    std::unique_lock<std::mutex> pl(plan_mu_, std::defer_lock);
+    try {
+      for (int i = 0; i < n; ++i) {
+        pl.lock();
+        if (ended_) break;
+        if (cancel_) {
+          cancel_locked();
+          break;
+        }
+        const bool more = iterate_locked(true);
+        if (!more) {
+          end_locked();
+          break;
+        }
+        pl.unlock();
+      }
+      if (!pl.owns_lock()) pl.lock();
+      if (!ended_) publish_progress_locked();
+      log_.flush_now();
+      done = iterations_;
+    } catch (const std::exception& e) {
+      if (!pl.owns_lock()) pl.lock();
+      fail_locked(e.what());
+    }
+  }
+  json out;
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    stepping_ = false;
+    out = {{"id", id_}, {"status", run_status_name(status_)}, {"iterations_done", done}, {"progress", progress_}};
+  }
+  state_cv_.notify_all();
+  return out;
+}
+
+void Run::shutdown() {
+  cancel();
+  if (worker_.joinable()) worker_.join();
+}
+
+// ---- streams and bookkeeping ----
+
+std::string Run::snapshot(std::uint64_t& seq) const {
+  std::vector<TreeNodeRecord> tree;
+  std::vector<StateRecord> states;
+  json root = nullptr, master = json::array();
+  bool released = false;
+  {
+    std::lock_guard<std::mutex> pl(plan_mu_);
+    seq = log_.last_seq();
+    if (run_) {
+      tree = run_->tree_records();
+      if (run_->search_root() != kNoNode) root = run_->search_root();
+      for (std::uint32_t n : run_->master_branch()) master.push_back(n);
+      for (const HexState& s : run_->committed()) states.push_back(run_->record(s));
+    } else {
+      released = true;
+      root = final_root_;
+      states = final_plan_.states;
+    }
+  }
+  std::string out = "\"run\":";
+  out += dump_json(summary(false, false));
+  out += ",\"nodes\":[";
+  for (std::size_t i = 0; i < tree.size(); ++i) {
+    const TreeNodeRecord& r = tree[i];
+    if (i) out += ',';
+    out += '{';
+    out += node_members(r.id, r.parent, r.depth, r.support, r.step, r.advance, r.x, r.y, r.visits, r.value);
+    out += '}';
+  }
+  out += "],\"root\":" + dump_json(root);
+  out += ",\"master_branch\":" + dump_json(master);
+  out += ",\"states\":[";
+  for (std::size_t k = 0; k < states.size(); ++k) {
+    if (k) out += ',';
+    out += dump_json(io::state_to_json(states[k]));
+  }
+  out += "],\"gait\":[";
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    if (k > 1) out += ',';
+    out += dump_json(gait_row_json(static_cast<int>(k), states[k]));
+  }
+  out += "],\"tree_released\":";
+  out += released ? "true" : "false";
+  return out;
+}
+
+void Run::release_tree() {
+  std::lock_guard<std::mutex> pl(plan_mu_);
+  if (!ended_ || !run_) return;
+  run_.reset();
+  events_.attach(nullptr);
+  std::lock_guard<std::mutex> sl(state_mu_);
+  retained_ = 0;
+}
+
+bool Run::final_plan(Plan& plan, std::vector<TreeNodeRecord>* tree) const {
+  std::lock_guard<std::mutex> pl(plan_mu_);
+  if (!ended_ || final_plan_.states.empty()) return false;  // running, or failed
+  plan = final_plan_;
+  if (tree) *tree = run_ ? run_->tree_records() : std::vector<TreeNodeRecord>{};
+  return true;
+}
+
+}  // namespace hexplan::http

@@ -1,0 +1,112 @@
+#pragma once
+// One planning run hosted by the server: a PlanRun, its event log, and the controls of
+// docs/api.md (run in the background, pause, resume, step, cancel). Every iteration goes
+// through PlanRun::iterate(), so a stepped, paused or cancelled run takes exactly the path
+// of `hexplan plan` and, with the same seed, gives the same plan.
+//
+// Threads: a run in `run` mode has a worker thread that iterates in slices of ~5 ms under
+// the plan lock; step requests iterate on the HTTP handler's thread, one iteration per
+// lock. Controls may come from any thread. Cancel takes effect at the next iteration
+// boundary (one iteration, a few ms) and returns once the run has ended.
+#include "http/event_log.h"
+#include "http/limits.h"
+#include "http/run_events.h"
+#include "http/validation.h"
+
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+namespace hexplan::http {
+
+enum class RunStatus { Running, Paused, Finished, Cancelled, Error };
+const char* run_status_name(RunStatus s);  // "running", "paused", "finished", "cancelled", "error"
+
+class Run {
+public:
+  using Clock = std::chrono::steady_clock;
+
+  // Builds the PlanRun (std::invalid_argument on an impossible request, e.g. a map that
+  // resolves to too many footholds). A `run` mode run starts iterating at once.
+  Run(std::string id, RunSpec spec, const Limits& limits);
+  ~Run();
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  const std::string& id() const { return id_; }
+  RunStatus status() const;
+  bool ended() const;
+  // {id, method, map, mode, seed, status, params, broken_legs, progress, result} plus, on
+  // request, the plan (finished runs) and the tree (while the run holds it).
+  json summary(bool with_plan = false, bool with_tree = false) const;
+
+  void cancel();  // any state; a no-op on an ended run
+  void pause();   // 409 on an ended run; a no-op on a paused one
+  void resume();  // 409 on an ended run or during a step request
+  // Advances a paused run by n iterations on the calling thread (409 when running, ended
+  // or already stepping). Returns {id, status, iterations_done, progress}.
+  json step(int n);
+  // Ends the run for a server stop (cancelled) and joins its worker.
+  void shutdown();
+
+  EventLog& log() { return log_; }
+  // The snapshot event's members and the seq it describes (docs/api.md "snapshot").
+  std::string snapshot(std::uint64_t& seq) const;
+
+  // For the run manager's bookkeeping.
+  Clock::time_point ended_at() const;
+  Clock::time_point last_touched() const;
+  std::uint64_t retained_nodes() const;  // tree nodes held (0 once released)
+  void release_tree();                   // an ended run drops its PlanRun, keeping the plan
+  void touch();                          // a client looked at or drove the run
+  // The finished plan and tree (tree empty once released); false while running.
+  bool final_plan(Plan& plan, std::vector<TreeNodeRecord>* tree) const;
+
+private:
+  void worker_loop();
+  bool iterate_locked(bool verbose);     // one PlanRun::iterate(); false once finished
+  void end_locked();                     // logs progress + finished, caches the plan
+  void fail_locked(const char* what);    // an exception from the planner (a bug)
+  void publish_progress_locked();        // refreshes the cached progress, logs `progress`
+  void cancel_locked();                  // ends the run as cancelled (plan lock held)
+
+  const std::string id_;
+  const Limits& limits_;
+  const std::string map_name_;
+  const bool step_mode_;
+
+  // Plan lock: the PlanRun, the sink, the log's appends, the final plan.
+  mutable std::mutex plan_mu_;
+  EventLog log_;
+  RunEvents events_;
+  std::unique_ptr<PlanRun> run_;
+  // What the run was made from (for summaries, after the PlanRun is released).
+  const Method method_;
+  const std::uint64_t seed_;
+  const Params params_;
+  const LegMask broken_;
+  std::uint64_t iterations_ = 0;
+  Clock::duration planning_{};           // time spent in iterate()
+  bool ended_ = false;
+  Plan final_plan_;                      // valid once ended_
+  json final_root_ = nullptr;            // the search root at the end (snapshots after release)
+
+  // State lock (taken after the plan lock, never before it): status, flags, cached views.
+  mutable std::mutex state_mu_;
+  std::condition_variable state_cv_;
+  RunStatus status_ = RunStatus::Paused;
+  bool stepping_ = false;
+  json progress_;                        // the latest progress object
+  json result_ = nullptr;                // the result once ended
+  std::shared_ptr<const json> plan_json_;  // the plan JSON once ended
+  Clock::time_point ended_at_{}, touched_;
+  std::uint64_t retained_ = 0;
+
+  std::atomic<bool> cancel_{false};
+  std::atomic<bool> pause_{false};
+  std::thread worker_;
+};
+
+}  // namespace hexplan::http

@@ -1,0 +1,42 @@
+#pragma once
+// The runs of the server: creates them (at most Limits::max_active_runs not yet ended:
+// the next gets 429), finds them by id ("r1", "r2", ... per server process), lists them,
+// and keeps ended runs for a bounded time and count (dropping their search trees first
+// when the trees held exceed Limits::retained_tree_nodes). A paused run nobody touches for
+// Limits::idle_ttl is cancelled, so abandoned step-mode runs do not hold a slot forever.
+// Bookkeeping runs lazily on create/get/list.
+#include "http/run.h"
+
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace hexplan::http {
+
+class RunManager {
+public:
+  explicit RunManager(const Limits& limits) : limits_(limits) {}
+  ~RunManager() { shutdown(); }
+
+  // 429 too_many_runs at the cap; 422 when the planner refuses the request.
+  std::shared_ptr<Run> create(RunSpec spec);
+  // 404 not_found for an unknown (or dropped) id.
+  std::shared_ptr<Run> get(const std::string& id);
+  json list();  // newest first
+  int active() const;
+
+  // Cancels every run and joins its worker (server stop).
+  void shutdown();
+
+private:
+  void housekeeping_locked();
+
+  const Limits& limits_;
+  mutable std::mutex mu_;
+  std::map<std::uint64_t, std::shared_ptr<Run>> runs_;  // by creation number
+  std::uint64_t next_ = 1;
+  int creating_ = 0;  // runs being built outside the lock (they count against the cap)
+  bool shut_down_ = false;
+};
+
+}  // namespace hexplan::http

@@ -1,0 +1,95 @@
+// GET / and the front end's files from web/: explicit handlers (no directory listing, no
+// path outside web/, symlinks resolved and checked), content types by extension.
+#include "http/server.h"
+
+#include "io/files.h"
+
+#include <filesystem>
+
+namespace hexplan::http {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const char* content_type(const fs::path& p) {
+  const std::string ext = p.extension().string();
+  if (ext == ".html") return "text/html; charset=utf-8";
+  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
+  if (ext == ".css") return "text/css; charset=utf-8";
+  if (ext == ".json" || ext == ".map") return "application/json";
+  if (ext == ".svg") return "image/svg+xml";
+  if (ext == ".png") return "image/png";
+  if (ext == ".jpg" || ext == ".jpeg") return "image/jpeg";
+  if (ext == ".ico") return "image/x-icon";
+  if (ext == ".woff2") return "font/woff2";
+  if (ext == ".woff") return "font/woff";
+  if (ext == ".ttf") return "font/ttf";
+  if (ext == ".wasm") return "application/wasm";
+  if (ext == ".txt" || ext == ".md") return "text/plain; charset=utf-8";
+  return "application/octet-stream";
+}
+
+// A request path names a file below web/ when every segment is a plain name: no empty,
+// "." or ".." segment, no leading dot (hidden files), only [A-Za-z0-9._@+~-].
+bool plain_relative_path(const std::string& rel) {
+  if (rel.empty() || rel.size() > 512) return false;
+  std::size_t start = 0;
+  while (start <= rel.size()) {
+    const std::size_t end = std::min(rel.find('/', start), rel.size());
+    const std::string seg = rel.substr(start, end - start);
+    if (seg.empty() || seg[0] == '.') return false;
+    for (char c : seg) {
+      const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+                      c == '_' || c == '-' || c == '@' || c == '+' || c == '~';
+      if (!ok) return false;
+    }
+    start = end + 1;
+  }
+  return true;
+}
+
+constexpr std::uintmax_t kMaxStaticBytes = 32u << 20;
+
+}  // namespace
+
+std::optional<fs::path> static_file(const fs::path& web_dir, const std::string& request_path) {
+  if (request_path.rfind("/api/", 0) == 0 || request_path == "/api") return std::nullopt;
+  const std::string rel = request_path == "/" ? "index.html" : request_path.substr(1);
+  if (!plain_relative_path(rel)) return std::nullopt;
+  std::error_code ec;
+  const fs::path root = fs::canonical(web_dir, ec);
+  if (ec) return std::nullopt;
+  const fs::path file = fs::canonical(root / rel, ec);
+  // Inside web/ after resolving symlinks, and a regular file (a folder is never listed).
+  const std::string r = root.string() + "/";
+  if (ec || file.string().compare(0, r.size(), r) != 0 || !fs::is_regular_file(file, ec)) return std::nullopt;
+  if (fs::file_size(file, ec) > kMaxStaticBytes || ec) return std::nullopt;
+  return file;
+}
+
+void add_static_routes(Context& ctx) {
+  ctx.http.set_range_filter([&ctx](const httplib::Request& req) {
+    return (req.method == "GET" || req.method == "HEAD") && static_file(ctx.config.web_dir, req.path).has_value();
+  });
+  ctx.http.Get(R"(/(.*))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (req.path.rfind("/api/", 0) == 0 || req.path == "/api") return answer_no_route(req, res);
+    const auto file = static_file(ctx.config.web_dir, req.path);
+    if (!file) {
+      std::error_code ec;
+      if (req.path == "/" && !fs::exists(ctx.config.web_dir / "index.html", ec))
+        throw not_found("the front end is not installed (no web/index.html)");
+      throw not_found("no such file: " + req.path);
+    }
+    std::string content;
+    try {
+      content = io::read_file(*file);
+    } catch (const std::exception&) {
+      throw not_found("no such file: " + req.path);  // vanished or unreadable
+    }
+    res.set_header("Cache-Control", "no-cache");
+    res.set_content(content, content_type(*file));
+  }));
+}
+
+}  // namespace hexplan::http

@@ -1,0 +1,293 @@
+#include "http/validation.h"
+
+#include "http/connection.h"
+#include "io/files.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+
+namespace hexplan::http {
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+// "application/json" with an optional "; charset=utf-8".
+bool is_json_type(const std::string& value) {
+  const std::string v = lower(value);
+  const auto semi = v.find(';');
+  if (trim(v.substr(0, semi)) != "application/json") return false;
+  if (semi == std::string::npos) return true;
+  const std::string param = trim(v.substr(semi + 1));
+  return param.empty() || param == "charset=utf-8" || param == "charset=\"utf-8\"";
+}
+
+bool loopback_host(const std::string& host_header) {
+  std::string h = lower(trim(host_header));
+  if (!h.empty() && h[0] == '[') {
+    const auto close = h.find(']');
+    if (close == std::string::npos) return false;
+    h = h.substr(1, close - 1);
+  } else {
+    h = h.substr(0, h.find(':'));
+  }
+  return h == "127.0.0.1" || h == "localhost" || h == "::1" || h == "0.0.0.0";
+}
+
+httplib::Server::HandlerResponse refuse(httplib::Response& res, bool body_unread, int status, const char* code,
+                                        const std::string& message) {
+  send_error(res, status, code, message);
+  if (body_unread) close_after_response(res);
+  return httplib::Server::HandlerResponse::Handled;
+}
+
+}  // namespace
+
+httplib::Server::HandlerResponse guard_request(const httplib::Request& req, httplib::Response& res,
+                                               const Limits& limits, bool check_host) {
+  using HR = httplib::Server::HandlerResponse;
+  const bool chunked = req.has_header("Transfer-Encoding");
+  const std::size_t length_headers = req.get_header_value_count("Content-Length");
+  const std::string length_text = req.get_header_value("Content-Length");
+  const bool body_unread = chunked || (length_headers > 0 && length_text != "0");
+
+  if (chunked)
+    return refuse(res, true, 415, "unsupported_media_type",
+                  "Transfer-Encoding: request bodies must be sent with a Content-Length, not chunked");
+  if (req.has_header("Content-Encoding") && lower(trim(req.get_header_value("Content-Encoding"))) != "identity")
+    return refuse(res, true, 415, "unsupported_media_type", "Content-Encoding: compressed request bodies are not accepted");
+  if (length_headers > 1) return refuse(res, true, 400, "bad_request", "Content-Length: given more than once");
+
+  std::uint64_t length = 0;
+  if (length_headers == 1) {
+    if (length_text.empty() || length_text.size() > 18 ||
+        !std::all_of(length_text.begin(), length_text.end(), [](unsigned char c) { return std::isdigit(c); }))
+      return refuse(res, true, 400, "bad_request", "Content-Length: must be a whole number of bytes");
+    length = std::stoull(length_text);
+  }
+  const bool takes_body = req.method == "POST" || req.method == "PUT" || req.method == "PATCH";
+  if (takes_body && length_headers == 0)
+    return refuse(res, true, 411, "length_required", "Content-Length: required on " + req.method + " (send {} for no fields)");
+  if (!takes_body && length > 0) return refuse(res, true, 400, "bad_request", req.method + " requests take no body");
+  if (length > limits.max_body_bytes)
+    return refuse(res, true, 413, "payload_too_large",
+                  "body: larger than " + std::to_string(limits.max_body_bytes) + " bytes (1 MiB)");
+  if (length > 0 && !is_json_type(req.get_header_value("Content-Type")))
+    return refuse(res, true, 415, "unsupported_media_type",
+                  "Content-Type: must be application/json, got \"" + req.get_header_value("Content-Type") + "\"");
+
+  if (req.has_header("Range")) {
+    const std::string range = req.get_header_value("Range");
+    if (req.get_header_value_count("Range") > 1 || range.find(',') != std::string::npos)
+      return refuse(res, body_unread, 416, "range_not_satisfiable", "Range: several ranges in one request are not served");
+    if (req.method != "GET" && req.method != "HEAD")
+      return refuse(res, body_unread, 416, "range_not_satisfiable", "Range: only GET requests take a range");
+    if (req.path.rfind("/api/", 0) == 0)
+      return refuse(res, body_unread, 416, "range_not_satisfiable", "Range: API responses are not served in parts");
+  }
+  if (check_host && req.has_header("Host") && !loopback_host(req.get_header_value("Host")))
+    return refuse(res, body_unread, 403, "forbidden_host",
+                  "Host: this server answers only to loopback names (127.0.0.1, localhost, [::1])");
+  return HR::Unhandled;
+}
+
+std::string field_name(const std::string& parent, const std::string& key) {
+  return parent.empty() ? key : parent + "." + key;
+}
+
+json parse_body(const httplib::Request& req, const Limits& limits, bool allow_empty) {
+  if (req.body.empty()) {
+    if (allow_empty) return json::object();
+    throw bad_request("the request needs a JSON body", "body");
+  }
+  // Where the parser is, to name the field of a parse error.
+  struct Frame {
+    bool array;
+    std::string key;
+    std::size_t index = 0;
+  };
+  std::vector<Frame> stack;
+  auto where = [&stack]() {
+    std::string out;
+    for (const Frame& f : stack) {
+      if (f.array) out += "[" + std::to_string(f.index) + "]";
+      else if (!f.key.empty()) out = field_name(out, f.key);
+    }
+    return out.empty() ? std::string("body") : out;
+  };
+  const std::size_t max_depth = static_cast<std::size_t>(limits.max_json_depth);
+  auto callback = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        stack.push_back({event == json::parse_event_t::array_start, {}, 0});
+        if (stack.size() > max_depth)
+          throw bad_request("is nested deeper than " + std::to_string(max_depth) + " levels", "body");
+        break;
+      case json::parse_event_t::key:
+        if (!stack.empty()) stack.back().key = parsed.get<std::string>();
+        break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!stack.empty()) stack.pop_back();
+        if (!stack.empty() && stack.back().array) ++stack.back().index;
+        break;
+      case json::parse_event_t::value:
+        if (!stack.empty() && stack.back().array) ++stack.back().index;
+        break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(req.body, callback);
+  } catch (const json::out_of_range& e) {
+    throw invalid_field(where(), "must be a finite number (number overflow)");
+  } catch (const json::exception& e) {
+    std::string msg = e.what();
+    const auto p = msg.find("] ");
+    msg = p == std::string::npos ? msg : msg.substr(p + 2);
+    throw bad_request("is not valid JSON (" + msg + ")", where());
+  }
+}
+
+void expect_object(const json& j, const std::string& field) {
+  if (!j.is_object()) throw invalid_field(field.empty() ? "body" : field, "must be a JSON object");
+}
+
+void only_fields(const json& obj, const std::string& field, const std::set<std::string>& allowed) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    if (allowed.count(it.key())) continue;
+    std::string list;
+    for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+    throw invalid_field(field_name(field, it.key()), "is not a known field (known: " + list + ")");
+  }
+}
+
+std::int64_t whole_number(const json& j, const std::string& field, std::int64_t lo, std::int64_t hi) {
+  double v = 0;
+  if (j.is_number_integer()) {
+    if (j.is_number_unsigned() && j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
+      throw invalid_field(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    const std::int64_t i = j.get<std::int64_t>();
+    if (i < lo || i > hi)
+      throw invalid_field(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(i));
+    return i;
+  }
+  if (!j.is_number_float()) throw invalid_field(field, "must be a whole number");
+  v = j.get<double>();
+  if (!std::isfinite(v) || v != std::floor(v)) throw invalid_field(field, "must be a whole number");
+  if (v < static_cast<double>(lo) || v > static_cast<double>(hi))
+    throw invalid_field(field, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return static_cast<std::int64_t>(v);
+}
+
+std::uint64_t seed_value(const json& j, const std::string& field) {
+  if (j.is_number_unsigned()) return j.get<std::uint64_t>();
+  return static_cast<std::uint64_t>(whole_number(j, field, 0, (std::int64_t{1} << 53)));
+}
+
+RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& limits) {
+  expect_object(body, "");
+  only_fields(body, "", {"map", "method", "params", "broken_legs", "seed", "mode"});
+  RunSpec spec;
+  PlanRequest& rq = spec.request;
+
+  auto it = body.find("method");
+  if (it == body.end()) throw invalid_field("method", "is required (see GET /api/methods)");
+  if (!it->is_string()) throw invalid_field("method", "must be a string");
+  const auto method = method_from_name(it->get<std::string>());
+  if (!method) {
+    std::string names;
+    for (const MethodInfo& m : method_registry()) names += (names.empty() ? "" : ", ") + std::string(m.name);
+    throw invalid_field("method", "unknown method \"" + it->get<std::string>() + "\" (one of: " + names + ")");
+  }
+  rq.method = *method;
+
+  it = body.find("map");
+  if (it == body.end()) throw invalid_field("map", "is required (a map name or a hexplan.map/1 object)");
+  if (it->is_string()) {
+    const std::string name = it->get<std::string>();
+    auto m = maps.find(name, "map");
+    if (!m) throw ApiError(404, "not_found", "map: no built-in or saved map \"" + name + "\" (see GET /api/maps)", "map");
+    rq.map = std::move(*m);
+    spec.map_name = name;
+  } else if (it->is_object()) {
+    rq.map = io::map_from_json(*it, "map");
+    spec.map_name = rq.map.name.empty() ? "inline" : rq.map.name;
+  } else {
+    throw invalid_field("map", "must be a map name or a hexplan.map/1 object");
+  }
+  rq.robot = io::load_robot("elspider");
+
+  it = body.find("params");
+  if (it != body.end()) rq.params = io::params_from_json(*it, Params{}, "params");
+  if (rq.params.max_nodes > limits.max_nodes)
+    throw invalid_field("params.max_nodes", "the server allows at most " + std::to_string(limits.max_nodes) + " nodes per run");
+  if (rq.params.time_limit_s > limits.max_time_s)
+    throw invalid_field("params.time_limit_s", "the server allows at most " + std::to_string(static_cast<int>(limits.max_time_s)) +
+                                                   " s of planning per run");
+  if (rq.params.time_limit_s <= 0) rq.params.time_limit_s = limits.max_time_s;
+
+  it = body.find("broken_legs");
+  if (it != body.end()) rq.broken = io::broken_from_json(*it, "broken_legs");
+  int broken = 0;
+  for (int i = 0; i < kLegs; ++i) broken += has_leg(rq.broken, i) ? 1 : 0;
+  if (broken == kLegs) throw unprocessable("broken_legs", "all six legs are broken: the robot cannot stand or walk");
+  if (kLegs - broken < 3)
+    throw unprocessable("broken_legs", "only " + std::to_string(kLegs - broken) +
+                                           " legs are usable: a hexapod needs at least three to stand");
+
+  it = body.find("seed");
+  if (it != body.end()) rq.seed = seed_value(*it, "seed");
+
+  it = body.find("mode");
+  if (it != body.end()) {
+    if (!it->is_string() || (it->get<std::string>() != "run" && it->get<std::string>() != "step"))
+      throw invalid_field("mode", "must be \"run\" or \"step\"");
+    spec.step_mode = it->get<std::string>() == "step";
+  }
+  return spec;
+}
+
+int parse_step_iterations(const json& body, const Limits& limits) {
+  expect_object(body, "");
+  only_fields(body, "", {"iterations"});
+  auto it = body.find("iterations");
+  if (it == body.end()) return 1;
+  return static_cast<int>(whole_number(*it, "iterations", 1, limits.max_step_iterations));
+}
+
+MapSpec parse_random_map(const json& body) {
+  expect_object(body, "");
+  only_fields(body, "", {"count", "seed", "name"});
+  int count = 300;
+  std::uint64_t seed = 1;
+  if (auto it = body.find("count"); it != body.end())
+    count = static_cast<int>(whole_number(*it, "count", 0, io::kMaxRandomCount));
+  if (auto it = body.find("seed"); it != body.end()) seed = seed_value(*it, "seed");
+  MapSpec m;
+  // As `hexplan map random` makes it.
+  m.name = "random-" + std::to_string(count) + "-seed" + std::to_string(seed);
+  if (auto it = body.find("name"); it != body.end()) {
+    if (!it->is_string()) throw invalid_field("name", "must be a string");
+    check_map_name(it->get<std::string>(), "name");
+    m.name = it->get<std::string>();
+  }
+  m.description = "Paper random field (§IV-A): " + std::to_string(count) + " footholds uniform at random, seed " +
+                  std::to_string(seed) + ".";
+  m.random = RandomField{count, seed};
+  expand_random(m);
+  return m;
+}
+
+}  // namespace hexplan::http

@@ -1,0 +1,50 @@
+#pragma once
+// Checks on what clients send: the request itself (before its body is read: framing,
+// encodings, content type, size, ranges, Host) and the JSON bodies of each route (every
+// field: type, finite, range, known names). Each failure is an ApiError naming the field.
+#include "http/errors.h"
+#include "http/limits.h"
+#include "http/map_store.h"
+#include "plan/planner.h"
+
+#include <set>
+
+namespace hexplan::http {
+
+// The pre-routing check of every request. Returns Handled (with the error written and the
+// connection marked to close when the body was left unread) or Unhandled.
+//  - Transfer-Encoding (chunked) and Content-Encoding other than identity: 415;
+//  - POST/PUT without Content-Length: 411; Content-Length above the limit: 413; a body on
+//    any other method: 400; several or malformed Content-Length headers: 400;
+//  - a non-empty body that is not application/json: 415;
+//  - a Range header with several ranges, on a non-GET request, or on /api/: 416;
+//  - when `check_host`, a Host that is not a loopback name: 403 (DNS-rebinding guard).
+httplib::Server::HandlerResponse guard_request(const httplib::Request& req, httplib::Response& res,
+                                               const Limits& limits, bool check_host);
+
+// The JSON body of a request: an empty body is `{}` when allow_empty, else 400. Parsed with
+// the depth limit; a parse error names where it happened (e.g. "params.n_samp").
+json parse_body(const httplib::Request& req, const Limits& limits, bool allow_empty = false);
+
+// Field helpers over a JSON object (`field` is the object's own name, "" for the body).
+void expect_object(const json& j, const std::string& field);
+void only_fields(const json& obj, const std::string& field, const std::set<std::string>& allowed);
+std::int64_t whole_number(const json& j, const std::string& field, std::int64_t lo, std::int64_t hi);
+std::uint64_t seed_value(const json& j, const std::string& field);
+std::string field_name(const std::string& parent, const std::string& key);
+
+// POST /api/runs.
+struct RunSpec {
+  PlanRequest request;
+  std::string map_name;  // a built-in or saved name, or the inline map's name ("inline" if none)
+  bool step_mode = false;
+};
+RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& limits);
+
+// POST /api/runs/{id}/step: the iteration count (default 1).
+int parse_step_iterations(const json& body, const Limits& limits);
+
+// POST /api/maps/random: {count, seed, name?} -> the expanded map.
+MapSpec parse_random_map(const json& body);
+
+}  // namespace hexplan::http

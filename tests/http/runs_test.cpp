@@ -1,0 +1,263 @@
+// Runs: every method planned through the server gives exactly `make_plan`'s plan; the
+// controls (cancel, pause, resume, step) and their conflicts; the run cap; retention.
+#include "http_test_util.h"
+
+#include "io/files.h"
+
+namespace hexplan::test {
+
+namespace {
+
+// The request `hexplan plan` would make, with the server's defaults applied to it.
+PlanRequest reference_request(const json& map, const std::string& method, const json& params, std::uint64_t seed,
+                              const json& broken = json::array()) {
+  PlanRequest rq;
+  rq.map = map.is_string() ? io::load_map(map.get<std::string>()) : io::map_from_json(map, "map");
+  rq.robot = io::load_robot("elspider");
+  rq.method = *method_from_name(method);
+  rq.params = io::params_from_json(params);
+  if (rq.params.time_limit_s == 0) rq.params.time_limit_s = 300;  // the server's time cap
+  rq.seed = seed;
+  rq.broken = io::broken_from_json(broken);
+  return rq;
+}
+
+json long_run(const std::string& mode = "run") {
+  // Sliding-MCTS on flat ground with many samples: tens of seconds, far longer than a test.
+  return {{"map", "flat"}, {"method", "sliding-mcts"}, {"params", {{"n_samp", 5000}}}, {"seed", 1}, {"mode", mode}};
+}
+
+std::uint64_t iterations_of(int port, const std::string& id) {
+  return get(port, "/api/runs/" + id).json_body["progress"]["iterations"].get<std::uint64_t>();
+}
+
+}  // namespace
+
+TEST(HttpRuns, EveryMethodGivesTheCommandLinePlan) {
+  TestServer server;
+  const json params = {{"n_samp", 30}, {"n_iter", 40}};
+  for (const MethodInfo& m : method_registry()) {
+    SCOPED_TRACE(m.name);
+    const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", m.name}, {"params", params}, {"seed", 7}});
+    const json run = wait_run_end(server.port(), id);
+    ASSERT_EQ(run["status"], "finished");
+    ASSERT_TRUE(run["plan"].is_object());
+    const json expected = io::plan_to_json(make_plan(reference_request(small_map(), m.name, params, 7)));
+    EXPECT_EQ(without_timing(run["plan"]), without_timing(expected));
+    EXPECT_EQ(run["result"]["status"], "goal");
+    EXPECT_EQ(run["result"], run["plan"]["result"]);
+  }
+}
+
+TEST(HttpRuns, BuiltInMapByNameWithBrokenLegGivesTheCommandLinePlan) {
+  TestServer server;
+  const json params = {{"n_samp", 40}};
+  const std::string id = create_run(server.port(), {{"map", "random-300"}, {"method", "sliding-mcts"}, {"params", params},
+                                                    {"seed", 3}, {"broken_legs", {2}}});
+  const json run = wait_run_end(server.port(), id);
+  ASSERT_EQ(run["status"], "finished");
+  const json expected = io::plan_to_json(make_plan(reference_request("random-300", "sliding-mcts", params, 3, {2})));
+  EXPECT_EQ(without_timing(run["plan"]), without_timing(expected));
+  EXPECT_EQ(run["plan"]["broken_legs"], json({2}));
+}
+
+TEST(HttpRuns, StepThenResumeGivesTheSamePlanAsARunToTheEnd) {
+  TestServer server;
+  const json params = {{"n_samp", 30}};
+  const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "sliding-mcts"}, {"params", params},
+                                                    {"seed", 11}, {"mode", "step"}});
+  json run = get(server.port(), "/api/runs/" + id).json_body;
+  EXPECT_EQ(run["status"], "paused");
+  EXPECT_EQ(run["mode"], "step");
+  EXPECT_EQ(run["progress"]["iterations"], 0);
+  Reply r = post(server.port(), "/api/runs/" + id + "/step", {{"iterations", 17}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json_body["iterations_done"], 17);
+  EXPECT_EQ(r.json_body["progress"]["iterations"], 17);
+  r = post(server.port(), "/api/runs/" + id + "/step", json::object());  // default: one iteration
+  EXPECT_EQ(r.json_body["iterations_done"], 18);
+  r = post(server.port(), "/api/runs/" + id + "/resume", json::object());
+  ASSERT_EQ(r.status, 200) << r.body;
+  run = wait_run_end(server.port(), id);
+  ASSERT_EQ(run["status"], "finished");
+  const json expected = io::plan_to_json(make_plan(reference_request(small_map(), "sliding-mcts", params, 11)));
+  EXPECT_EQ(without_timing(run["plan"]), without_timing(expected));
+}
+
+TEST(HttpRuns, DefaultsAndCapsOfTheTimeLimit) {
+  TestServer server;
+  json run = get(server.port(), "/api/runs/" + create_run(server.port(), {{"map", small_map()}, {"method", "tripod"}})).json_body;
+  EXPECT_EQ(run["params"]["time_limit_s"], 300.0);
+  EXPECT_EQ(run["seed"], 1);
+  run = get(server.port(), "/api/runs/" + create_run(server.port(), {{"map", small_map()}, {"method", "tripod"},
+                                                                     {"params", {{"time_limit_s", 12.5}}}}))
+            .json_body;
+  EXPECT_EQ(run["params"]["time_limit_s"], 12.5);
+}
+
+TEST(HttpRuns, CancelEndsARunningRunAtOnce) {
+  TestServer server;
+  const std::string id = create_run(server.port(), long_run());
+  ASSERT_TRUE(wait_until([&] { return iterations_of(server.port(), id) > 0; }, 10s));
+  const auto t0 = std::chrono::steady_clock::now();
+  const Reply r = del(server.port(), "/api/runs/" + id);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("[ measure  ] DELETE of a running sliding-mcts run answered in %.2f ms\n", ms);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json_body["status"], "cancelled");
+  const json run = get(server.port(), "/api/runs/" + id).json_body;
+  EXPECT_EQ(run["status"], "cancelled");
+  EXPECT_EQ(run["result"]["status"], "cancelled");
+  ASSERT_TRUE(run["plan"].is_object());
+  EXPECT_EQ(run["plan"]["result"]["status"], "cancelled");
+  EXPECT_GE(run["plan"]["states"].size(), 1u);
+  const auto n = run["progress"]["iterations"].get<std::uint64_t>();
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(iterations_of(server.port(), id), n) << "a cancelled run must not iterate";
+  EXPECT_EQ(del(server.port(), "/api/runs/" + id).json_body["status"], "cancelled") << "cancel is idempotent";
+}
+
+TEST(HttpRuns, PauseHoldsStepAdvancesExactlyResumeGoesOn) {
+  TestServer server;
+  const std::string id = create_run(server.port(), long_run());
+  ASSERT_TRUE(wait_until([&] { return iterations_of(server.port(), id) > 0; }, 10s));
+  Reply r = post(server.port(), "/api/runs/" + id + "/pause", json::object());
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json_body["status"], "paused");
+  const std::uint64_t held = iterations_of(server.port(), id);
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(iterations_of(server.port(), id), held) << "a paused run must not iterate";
+  EXPECT_EQ(post(server.port(), "/api/runs/" + id + "/pause", json::object()).status, 200) << "pause is idempotent";
+  r = post(server.port(), "/api/runs/" + id + "/step", {{"iterations", 5}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json_body["iterations_done"], held + 5);
+  EXPECT_EQ(r.json_body["status"], "paused");
+  r = post(server.port(), "/api/runs/" + id + "/resume", json::object());
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json_body["status"], "running");
+  EXPECT_TRUE(wait_until([&] { return iterations_of(server.port(), id) > held + 5; }, 10s));
+  r = post(server.port(), "/api/runs/" + id + "/step", {{"iterations", 1}});
+  EXPECT_EQ(r.status, 409) << "step on a running run";
+  EXPECT_EQ(r.code(), "conflict");
+  EXPECT_EQ(del(server.port(), "/api/runs/" + id).status, 200);
+}
+
+TEST(HttpRuns, EndedRunsRefuseControlsButCancelIsIdempotent) {
+  TestServer server;
+  const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}});
+  wait_run_end(server.port(), id);
+  for (const char* what : {"step", "pause", "resume"}) {
+    const Reply r = post(server.port(), "/api/runs/" + id + "/" + what, json::object());
+    EXPECT_EQ(r.status, 409) << what;
+    EXPECT_EQ(r.code(), "conflict") << what;
+  }
+  const Reply r = del(server.port(), "/api/runs/" + id);
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(r.json_body["status"], "finished");
+}
+
+TEST(HttpRuns, TheFifthActiveRunGets429) {
+  TestServer server;
+  std::vector<std::string> ids;
+  for (int i = 0; i < 4; ++i) ids.push_back(create_run(server.port(), long_run("step")));
+  Reply r = post(server.port(), "/api/runs", long_run("step"));
+  EXPECT_EQ(r.status, 429);
+  EXPECT_EQ(r.code(), "too_many_runs");
+  EXPECT_EQ(get(server.port(), "/api/health").json_body["runs"], 4);
+  ASSERT_EQ(del(server.port(), "/api/runs/" + ids[0]).status, 200);
+  r = post(server.port(), "/api/runs", long_run("step"));
+  EXPECT_EQ(r.status, 201) << r.body;
+}
+
+TEST(HttpRuns, ListGetTreeAndUnknownRuns) {
+  TestServer server;
+  const std::string a = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}});
+  const std::string b = create_run(server.port(), {{"map", small_map()}, {"method", "sliding-mcts"}, {"params", {{"n_samp", 20}}}});
+  wait_run_end(server.port(), a);
+  const json run = wait_run_end(server.port(), b);
+  const json list = get(server.port(), "/api/runs").json_body;
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0]["id"], b) << "newest first";
+  EXPECT_EQ(list[1]["id"], a);
+  EXPECT_EQ(list[0]["method"], "sliding-mcts");
+  EXPECT_EQ(list[0]["map"], "small");
+  const json with_tree = get(server.port(), "/api/runs/" + b + "?tree=1").json_body;
+  ASSERT_TRUE(with_tree["tree"].is_object());
+  EXPECT_EQ(with_tree["tree"]["id"].size(), run["result"]["nodes"].get<std::size_t>());
+  EXPECT_EQ(get(server.port(), "/api/runs/" + b + "?tree=maybe").status, 400);
+  EXPECT_EQ(get(server.port(), "/api/runs/r999").status, 404);
+  EXPECT_EQ(get(server.port(), "/api/runs/r999").code(), "not_found");
+  EXPECT_EQ(del(server.port(), "/api/runs/nonsense").status, 404);
+  EXPECT_EQ(post(server.port(), "/api/runs/r999/step", json::object()).status, 404);
+}
+
+TEST(HttpRuns, EndedRunsAreKeptBoundedAndTreesReleasedFirst) {
+  http::Limits limits;
+  limits.max_finished_runs = 2;
+  limits.retained_tree_nodes = 1;  // every finished tree but none is released
+  TestServer server(limits);
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) {
+    ids.push_back(create_run(server.port(), {{"map", small_map()}, {"method", "fast-mcts-random"}, {"seed", i + 1}}));
+    wait_run_end(server.port(), ids.back());
+  }
+  EXPECT_EQ(get(server.port(), "/api/runs/" + ids[0]).status, 404) << "only the newest two ended runs are kept";
+  const json kept = get(server.port(), "/api/runs/" + ids[2] + "?tree=1").json_body;
+  EXPECT_EQ(kept["status"], "finished");
+  EXPECT_TRUE(kept["plan"].is_object()) << "the plan stays when the tree goes";
+  EXPECT_TRUE(kept["tree"].is_null()) << "over the tree budget the tree is released";
+}
+
+TEST(HttpRuns, AnAbandonedPausedRunIsCancelled) {
+  http::Limits limits;
+  limits.idle_ttl = std::chrono::seconds(1);
+  TestServer server(limits);
+  const std::string id = create_run(server.port(), long_run("step"));
+  // Housekeeping runs on list requests: poll the list, never touching the run itself.
+  EXPECT_TRUE(wait_until([&] { return get(server.port(), "/api/runs").json_body[0]["status"] == "cancelled"; }, 10s));
+  EXPECT_EQ(get(server.port(), "/api/health").json_body["runs"], 0);
+  EXPECT_EQ(get(server.port(), "/api/runs/" + id).json_body["result"]["status"], "cancelled");
+}
+
+TEST(HttpRuns, ImageOfAFinishedRun) {
+  TestServer server;
+  const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}});
+  wait_run_end(server.port(), id);
+  const Reply r = get(server.port(), "/api/runs/" + id + "/image.png?view=gait&w=320&h=200");
+#ifdef HEXPLAN_TEST_RENDER
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.header("Content-Type"), "image/png");
+  EXPECT_EQ(r.body.substr(1, 3), "PNG");
+  EXPECT_EQ(get(server.port(), "/api/runs/" + id + "/image.png?view=sideways").status, 400);
+  EXPECT_EQ(get(server.port(), "/api/runs/" + id + "/image.png?w=5").status, 400);
+  EXPECT_EQ(get(server.port(), "/api/runs/" + id + "/image.png?view=tree").status, 409) << "a gait has no tree";
+  const std::string running = create_run(server.port(), long_run("step"));
+  EXPECT_EQ(get(server.port(), "/api/runs/" + running + "/image.png").status, 409);
+#else
+  EXPECT_EQ(r.status, 404) << "the renderer is not built into this server";
+#endif
+}
+
+TEST(HttpMeta, HealthMethodsParams) {
+  TestServer server;
+  const json health = get(server.port(), "/api/health").json_body;
+  EXPECT_EQ(health["status"], "ok");
+  EXPECT_EQ(health["runs"], 0);
+  EXPECT_EQ(health["streams"], 0);
+  const json methods = get(server.port(), "/api/methods").json_body;
+  ASSERT_EQ(methods.size(), 7u);
+  EXPECT_EQ(methods[0]["name"], "tripod");
+  EXPECT_EQ(methods[6]["name"], "sliding-mcts");
+  EXPECT_EQ(methods[6]["search"], true);
+  const json params = get(server.port(), "/api/params").json_body;
+  bool found = false;
+  for (const json& p : params)
+    if (p["name"] == "n_samp") {
+      found = true;
+      EXPECT_EQ(p["default"], 500);
+      EXPECT_EQ(p["integer"], true);
+    }
+  EXPECT_TRUE(found);
+}
+
+}  // namespace hexplan::test
