@@ -336,8 +336,12 @@ std::vector<TreeNodeRecord> PlanRun::tree_records() const {
     r.y = n.state.body.y();
     out.push_back(r);
   }
-  std::uint32_t end = m.search->root();
-  if (auto* fast = dynamic_cast<const FastMcts<HexDomain>*>(m.search.get())) end = fast->master_end();
+  // The committed path: up from the last committed node (it may lie below the sliding
+  // root when the goal was committed with its path), else from the search root.
+  std::uint32_t end = m.search->last_committed_node();
+  if (end == kNoNode || end >= tree.size()) end = m.search->root();
+  if (auto* fast = dynamic_cast<const FastMcts<HexDomain>*>(m.search.get()); fast && !m.search->finished())
+    end = fast->master_end();
   for (std::uint32_t n = end; n != kNoNode && n < out.size(); n = tree[n].parent) out[n].on_plan = true;
   return out;
 }

@@ -45,6 +45,8 @@ public:
   const std::vector<State>& committed() const { return committed_; }
   virtual const Tree<State>& tree() const { return tree_; }
   virtual std::uint32_t root() const { return root_; }
+  // The tree node of the last committed state (kNoNode when it is not in the tree).
+  std::uint32_t last_committed_node() const { return last_committed_node_; }
   std::uint64_t nodes_created() const { return nodes_created_; }
   std::uint64_t rollouts() const { return rollouts_; }
   std::uint64_t iterations() const { return iterations_; }
@@ -155,6 +157,7 @@ protected:
   }
   // Appends one state (its stall count: consecutive no-progress transitions ending there).
   bool commit_state(const State& s, std::uint8_t stall, std::uint32_t node) {
+    last_committed_node_ = node;
     committed_.push_back(s);
     committed_stall_.push_back(stall);
     if (sink_) {
@@ -200,6 +203,7 @@ protected:
   EventSink* sink_;
   Tree<State> tree_;
   std::uint32_t root_ = 0;
+  std::uint32_t last_committed_node_ = kNoNode;
   std::vector<State> committed_;
   std::vector<std::uint8_t> committed_stall_;
   SearchStatus status_ = SearchStatus::Running;

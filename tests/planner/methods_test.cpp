@@ -185,3 +185,14 @@ TEST(Methods, RootParallelSlidingMctsIsValidAndDeterministicForAGivenThreadCount
   // Each decision is one iteration of N_Samp samples split across the threads.
   EXPECT_EQ(a.result.iterations % 200, 0u);
 }
+
+TEST(Methods, TheTreeExportMarksTheWholeCommittedPath) {
+  for (Method m : {Method::SlidingMcts, Method::FastMctsRandom}) {
+    PlanRun run(request("trenches", m));
+    run.run_to_end();
+    const Plan plan = run.plan();
+    int on_plan = 0;
+    for (const TreeNodeRecord& n : run.tree_records()) on_plan += n.on_plan ? 1 : 0;
+    EXPECT_EQ(on_plan, plan.result.steps + 1) << method_info(m).name;  // the root and every step
+  }
+}
