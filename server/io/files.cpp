@@ -32,6 +32,18 @@ std::string read_file(const fs::path& path) {
 }
 
 void write_file_atomic(const fs::path& path, const std::string& content) {
+  std::error_code status_ec;
+  const fs::file_status st = fs::status(path, status_ec);
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    // A device or pipe (/dev/stdout, /dev/null, a FIFO): write to it in place; renaming a
+    // temporary file over it would replace the device with a plain file.
+    if (fs::is_directory(st)) throw std::runtime_error(path.string() + " is a directory");
+    std::ofstream out(path, std::ios::binary);
+    out << content;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write " + path.string());
+    return;
+  }
   const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);

@@ -18,7 +18,8 @@ std::filesystem::path data_root();
 constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
 
 std::string read_file(const std::filesystem::path& path);  // InputError when unreadable
-// Writes via a temporary file in the same folder and a rename: never half-written.
+// Writes via a temporary file in the same folder and a rename: never half-written. A path
+// that names a device or a pipe (e.g. /dev/stdout) is written in place instead.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
 
 // Map names: 1-64 characters of [A-Za-z0-9_-], not starting with '-'.

@@ -118,3 +118,11 @@ TEST(Cli, ParamsAndMethodsListTheRegistry) {
   EXPECT_NE(m.out.find("sliding-mcts"), std::string::npos);
   EXPECT_NE(m.out.find("fast-mcts-expert"), std::string::npos);
 }
+
+TEST(Cli, OutputToADeviceLeavesTheDeviceInPlace) {
+  // Writing a plan to /dev/null must not replace the device by a file (atomic renames
+  // apply to regular files only).
+  ASSERT_EQ(run("plan --map flat --method tripod --out /dev/null").code, 0);
+  EXPECT_FALSE(std::filesystem::is_regular_file("/dev/null"));
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+}
