@@ -21,6 +21,13 @@ need_apt() {
   fi
 }
 
+# Installs a package only when its command is missing (Node.js may come with its own npm,
+# which Debian's npm package would conflict with).
+need_cmd() {
+  local cmd=$1 pkg=$2
+  command -v "$cmd" >/dev/null 2>&1 || need_apt "$pkg"
+}
+
 build_hexplan() {
   local jobs; jobs=$(nproc 2>/dev/null || echo 2)
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
