@@ -10,8 +10,11 @@ using Clock = std::chrono::steady_clock;
 
 // A stream's position, and its slot (released when httplib drops the provider).
 struct StreamState {
-  StreamState(std::shared_ptr<Run> r, StreamSlots& s) : run(std::move(r)), slots(s) {}
-  ~StreamState() { slots.release(); }
+  StreamState(std::shared_ptr<Run> r, StreamSlots& s) : run(std::move(r)), slots(s) { run->stream_opened(); }
+  ~StreamState() {
+    run->stream_closed();
+    slots.release();
+  }
   StreamState(const StreamState&) = delete;
   StreamState& operator=(const StreamState&) = delete;
 

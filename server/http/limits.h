@@ -20,6 +20,10 @@ struct Limits {
   std::chrono::seconds idle_ttl{10 * 60};      // a paused run untouched this long is cancelled
   int max_nodes = 2000000;           // cap on params.max_nodes
   double max_time_s = 300;           // s, cap on params.time_limit_s (also its default)
+  // Cap on params.threads. With more than one thread an iteration of Sliding-MCTS is a
+  // whole decision (N_Samp samples) and its tree is not streamed, so cancel, pause and
+  // step would lose their one-iteration grain; runs share the machine instead.
+  int max_run_threads = 1;
   int max_step_iterations = 10000;   // per POST /step
   std::uint64_t retained_tree_nodes = 4000000;  // tree nodes kept over all finished runs
   // Events

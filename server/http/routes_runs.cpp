@@ -63,7 +63,9 @@ void add_run_routes(Context& ctx) {
   http.Delete(R"(/api/runs/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const auto run = ctx.runs.get(req.matches[1]);
     run->cancel();
-    send_json(res, 200, {{"id", run->id()}, {"status", run_status_name(run->status())}});
+    // 202 when an unusually long iteration is still going: the run ends at its end.
+    const bool ended = run->ended();
+    send_json(res, ended ? 200 : 202, {{"id", run->id()}, {"status", run_status_name(run->status())}});
   }));
   http.Post(R"(/api/runs/([^/]+)/step)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const auto run = ctx.runs.get(req.matches[1]);

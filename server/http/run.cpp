@@ -35,7 +35,7 @@ Run::Run(std::string id, RunSpec spec, const Limits& limits)
       touched_(Clock::now()) {
   bool ended = false;
   {
-    std::lock_guard<std::mutex> pl(plan_mu_);
+    std::lock_guard<std::timed_mutex> pl(plan_mu_);
     run_ = std::make_unique<PlanRun>(std::move(spec.request), &events_);
     events_.attach(run_.get());
     progress_ = progress_json(run_->progress(), 0);
@@ -108,7 +108,7 @@ json Run::summary(bool with_plan, bool with_tree) const {
     std::vector<TreeNodeRecord> tree;
     bool held = false;
     {
-      std::lock_guard<std::mutex> pl(plan_mu_);
+      const auto pl = lock_plan();
       if (run_) {
         tree = run_->tree_records();
         held = true;
@@ -195,7 +195,7 @@ void Run::fail_locked(const char* what) {
 void Run::worker_loop() {
   auto last_flush = Clock::now();
   auto last_progress = last_flush;
-  std::unique_lock<std::mutex> pl(plan_mu_, std::defer_lock);
+  std::unique_lock<std::timed_mutex> pl(plan_mu_, std::defer_lock);
   try {
     while (true) {
       pl.lock();
@@ -228,6 +228,7 @@ void Run::worker_loop() {
         last_progress = now;
       }
       pl.unlock();
+      if (plan_waiters_ > 0) std::this_thread::sleep_for(std::chrono::microseconds(100));
     }
   } catch (const std::exception& e) {
     if (!pl.owns_lock()) pl.lock();
@@ -236,6 +237,13 @@ void Run::worker_loop() {
     if (!pl.owns_lock()) pl.lock();
     fail_locked("unknown exception");
   }
+}
+
+std::unique_lock<std::timed_mutex> Run::lock_plan() const {
+  ++plan_waiters_;
+  std::unique_lock<std::timed_mutex> pl(plan_mu_);
+  --plan_waiters_;
+  return pl;
 }
 
 // ---- controls ----
@@ -247,8 +255,13 @@ void Run::cancel() {
     touched_ = Clock::now();
   }
   state_cv_.notify_all();  // wakes a paused worker
-  std::lock_guard<std::mutex> pl(plan_mu_);  // waits out the current slice or iteration
-  if (!ended_) cancel_locked();
+  // Waits out the current slice or iteration (a few ms). Should one iteration run longer,
+  // whoever runs it sees cancel_ at its end and ends the run there.
+  std::unique_lock<std::timed_mutex> pl(plan_mu_, std::defer_lock);
+  ++plan_waiters_;
+  const bool locked = pl.try_lock_for(kControlWait);
+  --plan_waiters_;
+  if (locked && !ended_) cancel_locked();
 }
 
 void Run::pause() {
@@ -287,7 +300,7 @@ json Run::step(int n) {
   }
   std::uint64_t done = 0;
   {
-    std::unique_lock<std::mutex> pl(plan_mu_, std::defer_lock);
+    std::unique_lock<std::timed_mutex> pl(plan_mu_, std::defer_lock);
     try {
       for (int i = 0; i < n; ++i) {
         pl.lock();
@@ -335,7 +348,7 @@ std::string Run::snapshot(std::uint64_t& seq) const {
   json root = nullptr, master = json::array();
   bool released = false;
   {
-    std::lock_guard<std::mutex> pl(plan_mu_);
+    const auto pl = lock_plan();
     seq = log_.last_seq();
     if (run_) {
       tree = run_->tree_records();
@@ -376,7 +389,7 @@ std::string Run::snapshot(std::uint64_t& seq) const {
 }
 
 void Run::release_tree() {
-  std::lock_guard<std::mutex> pl(plan_mu_);
+  const auto pl = lock_plan();
   if (!ended_ || !run_) return;
   run_.reset();
   events_.attach(nullptr);
@@ -385,7 +398,7 @@ void Run::release_tree() {
 }
 
 bool Run::final_plan(Plan& plan, std::vector<TreeNodeRecord>* tree) const {
-  std::lock_guard<std::mutex> pl(plan_mu_);
+  const auto pl = lock_plan();
   if (!ended_ || final_plan_.states.empty()) return false;  // running, or failed
   plan = final_plan_;
   if (tree) *tree = run_ ? run_->tree_records() : std::vector<TreeNodeRecord>{};

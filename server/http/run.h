@@ -42,7 +42,9 @@ public:
   // request, the plan (finished runs) and the tree (while the run holds it).
   json summary(bool with_plan = false, bool with_tree = false) const;
 
-  void cancel();  // any state; a no-op on an ended run
+  // Any state; a no-op on an ended run. Returns once the run has ended, or after 2 s
+  // when the current iteration is still going (it then ends at that iteration's end).
+  void cancel();
   void pause();   // 409 on an ended run; a no-op on a paused one
   void resume();  // 409 on an ended run or during a step request
   // Advances a paused run by n iterations on the calling thread (409 when running, ended
@@ -61,6 +63,10 @@ public:
   std::uint64_t retained_nodes() const;  // tree nodes held (0 once released)
   void release_tree();                   // an ended run drops its PlanRun, keeping the plan
   void touch();                          // a client looked at or drove the run
+  // Open event streams on this run (a watched run is never "abandoned").
+  void stream_opened() { ++streams_; }
+  void stream_closed() { --streams_; }
+  int streams() const { return streams_.load(); }
   // The finished plan and tree (tree empty once released); false while running.
   bool final_plan(Plan& plan, std::vector<TreeNodeRecord>* tree) const;
 
@@ -78,7 +84,11 @@ private:
   const bool step_mode_;
 
   // Plan lock: the PlanRun, the sink, the log's appends, the final plan.
-  mutable std::mutex plan_mu_;
+  mutable std::timed_mutex plan_mu_;
+  // Threads other than the worker waiting for plan_mu_: the worker lets them in between
+  // slices (a mutex is not fair; without this a snapshot could wait behind many slices).
+  mutable std::atomic<int> plan_waiters_{0};
+  std::unique_lock<std::timed_mutex> lock_plan() const;
   EventLog log_;
   RunEvents events_;
   std::unique_ptr<PlanRun> run_;
@@ -104,6 +114,7 @@ private:
   Clock::time_point ended_at_{}, touched_;
   std::uint64_t retained_ = 0;
 
+  std::atomic<int> streams_{0};
   std::atomic<bool> cancel_{false};
   std::atomic<bool> pause_{false};
   std::thread worker_;

@@ -84,9 +84,11 @@ int RunManager::active() const {
 
 void RunManager::housekeeping_locked() {
   const auto now = Run::Clock::now();
-  // Abandoned paused runs end (cancel waits at most one iteration: nothing iterates them).
+  // Abandoned paused runs end: no request about them for idle_ttl and no stream watching
+  // (cancel is immediate: nothing iterates a paused run).
   for (const auto& [n, run] : runs_)
-    if (run->status() == RunStatus::Paused && now - run->last_touched() > limits_.idle_ttl) run->cancel();
+    if (run->status() == RunStatus::Paused && run->streams() == 0 && now - run->last_touched() > limits_.idle_ttl)
+      run->cancel();
   // Ended runs: newest first, keep max_finished_runs within finished_ttl, and trees up to
   // retained_tree_nodes.
   int kept = 0;

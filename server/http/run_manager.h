@@ -2,8 +2,9 @@
 // The runs of the server: creates them (at most Limits::max_active_runs not yet ended:
 // the next gets 429), finds them by id ("r1", "r2", ... per server process), lists them,
 // and keeps ended runs for a bounded time and count (dropping their search trees first
-// when the trees held exceed Limits::retained_tree_nodes). A paused run nobody touches for
-// Limits::idle_ttl is cancelled, so abandoned step-mode runs do not hold a slot forever.
+// when the trees held exceed Limits::retained_tree_nodes). A paused run nobody touches (no
+// request, no open stream) for Limits::idle_ttl is cancelled, so abandoned step-mode runs
+// do not hold a slot forever.
 // Bookkeeping runs lazily on create/get/list.
 #include "http/run.h"
 

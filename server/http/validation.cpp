@@ -237,6 +237,9 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
     throw invalid_field("params.time_limit_s", "the server allows at most " + std::to_string(static_cast<int>(limits.max_time_s)) +
                                                    " s of planning per run");
   if (rq.params.time_limit_s <= 0) rq.params.time_limit_s = limits.max_time_s;
+  if (rq.params.threads > limits.max_run_threads)
+    throw invalid_field("params.threads", "the server runs each search on " + std::to_string(limits.max_run_threads) +
+                                              " thread (runs share the machine; an iteration stays one sample)");
 
   it = body.find("broken_legs");
   if (it != body.end()) rq.broken = io::broken_from_json(*it, "broken_legs");

@@ -183,6 +183,7 @@ TEST(HttpInput, EveryRunFieldIsChecked) {
   expect_refused(p, run_with({{"params", {{"max_nodes", 3000000}}}}), 400, "invalid_field", "params.max_nodes");
   expect_refused(p, run_with({{"params", {{"time_limit_s", 301}}}}), 400, "invalid_field", "params.time_limit_s");
   expect_refused(p, run_with({{"params", 5}}), 400, "invalid_field", "params");
+  expect_refused(p, run_with({{"params", {{"threads", 4}}}}), 400, "invalid_field", "params.threads");
   expect_refused(p, run_with({{"seed", -1}}), 400, "invalid_field", "seed");
   expect_refused(p, run_with({{"seed", 1.5}}), 400, "invalid_field", "seed");
   expect_refused(p, run_with({{"seed", "one"}}), 400, "invalid_field", "seed");

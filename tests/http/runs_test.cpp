@@ -208,14 +208,18 @@ TEST(HttpRuns, EndedRunsAreKeptBoundedAndTreesReleasedFirst) {
   EXPECT_TRUE(kept["tree"].is_null()) << "over the tree budget the tree is released";
 }
 
-TEST(HttpRuns, AnAbandonedPausedRunIsCancelled) {
+TEST(HttpRuns, AnAbandonedPausedRunIsCancelledAWatchedOneIsNot) {
   http::Limits limits;
   limits.idle_ttl = std::chrono::seconds(1);
   TestServer server(limits);
+  const std::string watched = create_run(server.port(), long_run("step"));
   const std::string id = create_run(server.port(), long_run("step"));
-  // Housekeeping runs on list requests: poll the list, never touching the run itself.
+  SseReader stream(server.port(), "/api/runs/" + watched + "/events");
+  ASSERT_EQ(stream.status(), 200);
+  // Housekeeping runs on list requests: poll the list, never touching the runs themselves.
   EXPECT_TRUE(wait_until([&] { return get(server.port(), "/api/runs").json_body[0]["status"] == "cancelled"; }, 10s));
-  EXPECT_EQ(get(server.port(), "/api/health").json_body["runs"], 0);
+  EXPECT_EQ(get(server.port(), "/api/runs").json_body[1]["status"], "paused") << "a run with a stream open stays";
+  EXPECT_EQ(get(server.port(), "/api/health").json_body["runs"], 1);
   EXPECT_EQ(get(server.port(), "/api/runs/" + id).json_body["result"]["status"], "cancelled");
 }
 
