@@ -12,6 +12,7 @@ add_library(hexplan_http STATIC
   event_log.cpp
   run_events.cpp
   run.cpp
+  run_views.cpp
   run_manager.cpp
   event_stream.cpp
   routes_meta.cpp
