@@ -54,18 +54,17 @@ public:
   ConnStream(int fd, long read_ms, long write_ms) : fd_(fd), read_ms_(read_ms), write_ms_(write_ms) {}
 
   bool buffered() const { return off_ < len_; }
+  // Bytes the next request may read (see HardenedServer::set_request_byte_limit).
+  void set_budget(std::size_t bytes) { budget_ = bytes; }
   bool is_readable() const override { return buffered() || wait_fd(fd_, POLLIN, read_ms_) > 0; }
   bool is_writable() const override { return wait_fd(fd_, POLLOUT, write_ms_) > 0; }
 
   ssize_t read(char* ptr, size_t size) override {
-    if (buffered()) return take(ptr, size);
-    if (!is_readable()) return -1;
-    if (size >= sizeof buf_) return recv_retry(ptr, size);
-    const ssize_t n = recv_retry(buf_, sizeof buf_);
-    if (n <= 0) return n;
-    off_ = 0;
-    len_ = static_cast<size_t>(n);
-    return take(ptr, size);
+    if (budget_ == 0) return -1;
+    size = std::min(size, budget_);
+    const ssize_t n = read_some(ptr, size);
+    if (n > 0) budget_ -= static_cast<size_t>(n);
+    return n;
   }
 
   ssize_t write(const char* ptr, size_t size) override {
@@ -90,6 +89,16 @@ public:
   socket_t socket() const override { return fd_; }
 
 private:
+  ssize_t read_some(char* ptr, size_t size) {
+    if (buffered()) return take(ptr, size);
+    if (!is_readable()) return -1;
+    if (size >= sizeof buf_) return recv_retry(ptr, size);
+    const ssize_t n = recv_retry(buf_, sizeof buf_);
+    if (n <= 0) return n;
+    off_ = 0;
+    len_ = static_cast<size_t>(n);
+    return take(ptr, size);
+  }
   ssize_t take(char* ptr, size_t size) {
     const size_t n = std::min(size, len_ - off_);
     std::memcpy(ptr, buf_ + off_, n);
@@ -106,6 +115,7 @@ private:
 
   int fd_;
   long read_ms_, write_ms_;
+  size_t budget_ = static_cast<size_t>(-1);
   char buf_[4096];
   size_t off_ = 0, len_ = 0;
 };
@@ -144,6 +154,7 @@ bool HardenedServer::process_and_close_socket(socket_t sock) {
       if (!ready || stopping_ || svr_sock_ == INVALID_SOCKET) break;
       bool connection_closed = false;
       conn.close_after = false;
+      strm.set_budget(request_byte_limit_);
       // httplib cuts every response to the request's Range, error bodies included (a
       // multi-range request even gets a multipart error): ranges stay only where the
       // filter allows them; the pre-routing guard answers the others 416, whole.

@@ -37,10 +37,15 @@ public:
   bool stopping() const { return stopping_; }
   // Which requests may be answered with a part (a single Range); none without a filter.
   void set_range_filter(std::function<bool(const httplib::Request&)> filter) { range_filter_ = std::move(filter); }
+  // Bytes one request (head and body) may take from its connection; past it the request
+  // fails and the connection closes. httplib bounds each header line and the body, not
+  // the number of header lines: this bounds the memory a request can hold.
+  void set_request_byte_limit(std::size_t bytes) { request_byte_limit_ = bytes; }
 
 private:
   bool process_and_close_socket(socket_t sock) override;
   std::function<bool(const httplib::Request&)> range_filter_;
+  std::size_t request_byte_limit_ = static_cast<std::size_t>(-1);
   std::atomic<bool> stopping_{false};
 };
 

@@ -10,6 +10,7 @@ namespace hexplan::http {
 struct Limits {
   // Requests
   std::size_t max_body_bytes = 1u << 20;  // bytes; larger bodies get 413
+  std::size_t max_head_bytes = 64u << 10; // bytes of request line and headers together
   int max_json_depth = 32;                // nesting levels; deeper bodies get 400
   int max_threads = 48;                   // HTTP worker threads: streams + API + idle keep-alive
   int max_streams = 28;                   // open SSE streams; the next one gets 503 at once

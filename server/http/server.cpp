@@ -54,6 +54,7 @@ Server::Server(ServerConfig config)
   const int threads = lim.max_threads;
   http_.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   http_.set_payload_max_length(lim.max_body_bytes);
+  http_.set_request_byte_limit(lim.max_body_bytes + lim.max_head_bytes);
   http_.set_read_timeout(2, 0);
   http_.set_write_timeout(2, 0);
   http_.set_keep_alive_timeout(2);
@@ -84,6 +85,8 @@ Server::Server(ServerConfig config)
         answer_no_route(req, res);
       } else if (res.status == 413) {
         send_error(res, 413, "payload_too_large", "body: larger than 1 MiB");
+      } else if (res.status == 414) {
+        send_error(res, 414, "bad_request", "the request line is longer than 8 KiB");
       } else if (res.status == 416) {
         send_error(res, 416, "range_not_satisfiable", "Range: not satisfiable");
       } else if (res.status >= 500) {

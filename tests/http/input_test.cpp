@@ -127,6 +127,15 @@ TEST(HttpInput, FramingAndHostChecks) {
   r = raw_request(server.port(), "NONSENSE\r\n\r\n");
   EXPECT_EQ(r.status(), 400);
   EXPECT_TRUE(r.closed);
+  r = raw_request(server.port(), "GET /api/health?" + std::string(9000, 'a') + " HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");
+  EXPECT_EQ(r.status(), 414);
+  EXPECT_TRUE(r.closed);
+  // Endless header lines: the request's byte budget ends it, the connection closes.
+  std::string many = "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\n";
+  for (int i = 0; i < 150000; ++i) many += "X-A: b\r\n";
+  r = raw_request(server.port(), many + "\r\n");
+  EXPECT_TRUE(r.closed);
+  EXPECT_NE(r.status(), 200);
   // Pipelined requests on one connection are each answered once.
   r = raw_request(server.port(), "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\nGET /api/methods HTTP/1.1\r\n"
                                  "Host: 127.0.0.1\r\nConnection: close\r\n\r\n");
