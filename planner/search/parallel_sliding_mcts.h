@@ -27,6 +27,7 @@ public:
       : Base(*domains.front(), params, seed, start, sink) {
     for (std::size_t w = 0; w < domains.size(); ++w)
       workers_.push_back(std::make_unique<Worker>(*domains[w], params, seed + 0x9E3779B97F4A7C15ULL * w, start, nullptr));
+    children_.resize(workers_.size());
     if (domains.front()->at_goal(start)) this->finish(SearchStatus::Goal, "the start is at the goal");
   }
 
@@ -65,8 +66,8 @@ public:
       return;
     }
     std::vector<typename Worker::RootChild> merged;
-    for (const auto& w : workers_)
-      for (const auto& c : w->root_children()) {
+    for (const auto& children : children_)
+      for (const auto& c : children) {
         auto it = std::find_if(merged.begin(), merged.end(), [&](const auto& m) { return m.state == c.state; });
         if (it == merged.end()) {
           merged.push_back(c);
@@ -100,13 +101,18 @@ public:
   }
 
 private:
+  // Worker w's share of the samples, then its view of the root children (whose dead-end
+  // checks expand each child once: parallel work too).
   void run_samples(int w, int n) {
     Worker& worker = *workers_[w];
     const int share = this->params_.n_samp / n + (w < this->params_.n_samp % n ? 1 : 0);
     for (int k = 0; k < share && !worker.finished() && !worker.root_exhausted(); ++k) worker.sample();
+    children_[w].clear();
+    if (worker.status() != SearchStatus::Goal) children_[w] = worker.root_children();
   }
 
   std::vector<std::unique_ptr<Worker>> workers_;
+  std::vector<std::vector<typename Worker::RootChild>> children_;  // per worker, per decision
 };
 
 }  // namespace hexplan
