@@ -539,26 +539,15 @@ std::string TransitionModel::scheduled_step(const HexState& x, LegMask support, 
   const LegMask ground = x.contact();
   if (support & ~ground)
     return "support leg " + leg_list(support & ~ground) + " is not on the ground";
-  std::array<Vec2, kLegs> pts;
-  int n = 0;
-  for (int i = 0; i < kLegs; ++i)
-    if (has_leg(support, i)) pts[n++] = terrain_.foothold(x.foot[i]);
-  const ConvexPolygon hull = convex_hull(pts.data(), n);
-  SupportOption opt;
-  opt.support = support;
-  opt.cog_margin = stability_margin(hull, x.body);
-  if (!(opt.cog_margin >= params_.bm_min - kMarginTolerance)) {
-    std::ostringstream msg;
-    msg << "support state " << support_state_string(support) << " leaves the COG a stability margin of "
-        << opt.cog_margin << " m < BM_min " << params_.bm_min << " m";
-    return msg.str();
-  }
   std::array<double, kLegs> km;
   kinematic_margins(x, km);
-  double ms = advance_amount(hull, x.body, motion_direction(x.body), params_.bm_min);
-  for (int i = 0; i < kLegs; ++i)
-    if (has_leg(support, i)) ms = std::min(ms, km[i]);
-  opt.max_step = std::max(0.0, ms);
+  SupportOption opt;
+  if (!evaluate_support(x, support, km, motion_direction(x.body), /*loop_rule=*/false, opt)) {
+    std::ostringstream msg;
+    msg << "support state " << support_state_string(support) << " leaves the COG a stability margin of "
+        << support_margin(x, support, x.body) << " m < BM_min " << params_.bm_min << " m";
+    return msg.str();
+  }
   auto& landed = scratch_states_;
   landed.clear();
   if (!land(x, opt, opt.max_step, 1, landed, /*fault_tolerant=*/false)) {
