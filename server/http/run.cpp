@@ -35,7 +35,7 @@ Run::Run(std::string id, RunSpec spec, const Limits& limits)
       touched_(Clock::now()) {
   bool ended = false;
   {
-    std::lock_guard<std::timed_mutex> pl(plan_mu_);
+    std::lock_guard<std::mutex> pl(plan_mu_);
     run_ = std::make_unique<PlanRun>(std::move(spec.request), &events_);
     events_.attach(run_.get());
     progress_ = progress_json(run_->progress(), 0);
@@ -44,6 +44,7 @@ Run::Run(std::string id, RunSpec spec, const Limits& limits)
   }
   if (!ended && !step_mode_) {
     status_ = RunStatus::Running;
+    worker_running_ = true;
     worker_ = std::thread(&Run::worker_loop, this);
   }
 }
@@ -161,9 +162,18 @@ void Run::fail_locked(const char* what) {
 }
 
 void Run::worker_loop() {
+  worker_body();
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    worker_running_ = false;
+  }
+  state_cv_.notify_all();
+}
+
+void Run::worker_body() {
   auto last_flush = Clock::now();
   auto last_progress = last_flush;
-  std::unique_lock<std::timed_mutex> pl(plan_mu_, std::defer_lock);
+  std::unique_lock<std::mutex> pl(plan_mu_, std::defer_lock);
   try {
     while (true) {
       pl.lock();
@@ -207,9 +217,9 @@ void Run::worker_loop() {
   }
 }
 
-std::unique_lock<std::timed_mutex> Run::lock_plan() const {
+std::unique_lock<std::mutex> Run::lock_plan() const {
   ++plan_waiters_;
-  std::unique_lock<std::timed_mutex> pl(plan_mu_);
+  std::unique_lock<std::mutex> pl(plan_mu_);
   --plan_waiters_;
   return pl;
 }
@@ -219,17 +229,21 @@ std::unique_lock<std::timed_mutex> Run::lock_plan() const {
 void Run::cancel() {
   cancel_ = true;
   {
-    std::lock_guard<std::mutex> sl(state_mu_);
+    std::unique_lock<std::mutex> sl(state_mu_);
     touched_ = Clock::now();
+    // Whoever iterates the run (its worker, paused or not, or a step request) sees cancel_
+    // at the next iteration boundary and ends the run there; wait for that, bounded.
+    if (worker_running_ || stepping_) {
+      state_cv_.notify_all();  // wakes a paused worker
+      state_cv_.wait_for(sl, kControlWait, [&] {
+        return status_ != RunStatus::Running && status_ != RunStatus::Paused;
+      });
+      return;
+    }
   }
-  state_cv_.notify_all();  // wakes a paused worker
-  // Waits out the current slice or iteration (a few ms). Should one iteration run longer,
-  // whoever runs it sees cancel_ at its end and ends the run there.
-  std::unique_lock<std::timed_mutex> pl(plan_mu_, std::defer_lock);
-  ++plan_waiters_;
-  const bool locked = pl.try_lock_for(kControlWait);
-  --plan_waiters_;
-  if (locked && !ended_) cancel_locked();
+  // Nothing iterates it: end it here (a step request starting meanwhile sees ended_).
+  const auto pl = lock_plan();
+  if (!ended_) cancel_locked();
 }
 
 void Run::pause() {
@@ -251,7 +265,10 @@ void Run::resume() {
   if (status_ == RunStatus::Running) return;
   pause_ = false;
   status_ = RunStatus::Running;
-  if (!worker_.joinable()) worker_ = std::thread(&Run::worker_loop, this);
+  if (!worker_.joinable()) {
+    worker_running_ = true;
+    worker_ = std::thread(&Run::worker_loop, this);
+  }
   sl.unlock();
   state_cv_.notify_all();
 }
@@ -268,7 +285,7 @@ json Run::step(int n) {
   }
   std::uint64_t done = 0;
   {
-    std::unique_lock<std::timed_mutex> pl(plan_mu_, std::defer_lock);
+    std::unique_lock<std::mutex> pl(plan_mu_, std::defer_lock);
     try {
       for (int i = 0; i < n; ++i) {
         pl.lock();

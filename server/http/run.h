@@ -43,7 +43,7 @@ public:
   json summary(bool with_plan = false, bool with_tree = false) const;
 
   // Any state; a no-op on an ended run. Returns once the run has ended, or after 2 s
-  // when the current iteration is still going (it then ends at that iteration's end).
+  // when the current iteration is still going (the run then ends at that iteration's end).
   void cancel();
   void pause();   // 409 on an ended run; a no-op on a paused one
   void resume();  // 409 on an ended run or during a step request
@@ -71,7 +71,8 @@ public:
   bool final_plan(Plan& plan, std::vector<TreeNodeRecord>* tree) const;
 
 private:
-  void worker_loop();
+  void worker_loop();                    // worker_body(), then worker_running_ = false
+  void worker_body();
   bool iterate_locked(bool verbose);     // one PlanRun::iterate(); false once finished
   void end_locked();                     // logs progress + finished, caches the plan
   void fail_locked(const char* what);    // an exception from the planner (a bug)
@@ -84,11 +85,11 @@ private:
   const bool step_mode_;
 
   // Plan lock: the PlanRun, the sink, the log's appends, the final plan.
-  mutable std::timed_mutex plan_mu_;
+  mutable std::mutex plan_mu_;
   // Threads other than the worker waiting for plan_mu_: the worker lets them in between
   // slices (a mutex is not fair; without this a snapshot could wait behind many slices).
   mutable std::atomic<int> plan_waiters_{0};
-  std::unique_lock<std::timed_mutex> lock_plan() const;
+  std::unique_lock<std::mutex> lock_plan() const;
   EventLog log_;
   RunEvents events_;
   std::unique_ptr<PlanRun> run_;
@@ -108,6 +109,7 @@ private:
   std::condition_variable state_cv_;
   RunStatus status_ = RunStatus::Paused;
   bool stepping_ = false;
+  bool worker_running_ = false;          // the worker thread is alive (iterating or paused)
   json progress_;                        // the latest progress object
   json result_ = nullptr;                // the result once ended
   std::shared_ptr<const json> plan_json_;  // the plan JSON once ended
