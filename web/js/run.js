@@ -178,10 +178,8 @@ export class RunController {
   applySnapshot(ev) {
     const t = this.tree;
     t.reset();
-    // Standard MCTS: node events carry the pass rate X = passes / visits, but the server's
-    // snapshot nodes carry the raw pass count; a value above 1 tells them apart.
-    const raw = this.method === 'mcts' && (ev.nodes || []).some((n) => n.value > 1 + 1e-9);
-    for (const n of ev.nodes || []) t.add(raw ? { ...n, value: n.visits ? n.value / n.visits : 0 } : n);
+    // Snapshot nodes carry the same values as node events (standard MCTS: X = passes / visits).
+    for (const n of ev.nodes || []) t.add(n);
     if (ev.root !== undefined && ev.root !== null) t.setRoot(ev.root);
     if (ev.master_branch) t.masterBranch = ev.master_branch.slice();
     this.states = (ev.states || []).slice();
