@@ -20,6 +20,16 @@ struct LockState {
   bool operator==(const LockState& o) const { return depth == o.depth && alive == o.alive && bits == o.bits; }
 };
 
+// The random rollout policy of a toy domain: a uniform draw among its successors.
+template <class Domain, class State>
+bool random_successor(const Domain& domain, const State& s, Rng& rng, State& next) {
+  std::vector<State> succ;
+  domain.successors(s, succ);
+  if (succ.empty()) return false;
+  next = succ[rng.below(static_cast<std::uint32_t>(succ.size()))];
+  return true;
+}
+
 class LockDomain {
 public:
   using State = LockState;
@@ -37,13 +47,7 @@ public:
       out.push_back(c);
     }
   }
-  bool rollout_step(const State& s, Rng& rng, State& next) const {
-    std::vector<State> succ;
-    successors(s, succ);
-    if (succ.empty()) return false;
-    next = succ[rng.below(static_cast<std::uint32_t>(succ.size()))];
-    return true;
-  }
+  bool rollout_step(const State& s, Rng& rng, State& next) const { return random_successor(*this, s, rng, next); }
   double advance(const State& s) const { return s.pos; }
   double step(const State& s) const { return s.depth > 0 && s.alive ? 1.0 : 0.0; }
   double margin(const State& s) const { return s.alive ? 0.1 : 0.0; }
@@ -196,13 +200,7 @@ TEST(SearchCore, AllDeadEndsMakeTheRunStuck) {
       LockDomain::successors(s, out);
       if (s.depth >= 3) out.clear();
     }
-    bool rollout_step(const State& s, Rng& rng, State& next) const {
-      std::vector<State> succ;
-      successors(s, succ);
-      if (succ.empty()) return false;
-      next = succ[rng.below(static_cast<std::uint32_t>(succ.size()))];
-      return true;
-    }
+    bool rollout_step(const State& s, Rng& rng, State& next) const { return random_successor(*this, s, rng, next); }
   };
   const Wall wall;
   FastMcts<Wall> fast(wall, Params{}, 1, LockState{}, nullptr);
