@@ -15,10 +15,12 @@ constexpr std::uint32_t kNoNode = 0xFFFFFFFFu;
 enum class EventKind : std::uint8_t {
   NodeAdded,      // node, parent, depth, action (support state), step, advance, visits, value
   NodeUpdated,    // node, visits, value (one per node a backup changed)
-  Selected,       // nodes: the path from the root; values: each child's UCB term
+  Selected,       // nodes: the path from the root; values: each child's UCB term;
+                  // skipped: children passed over as exhausted (Sliding-MCTS)
   Expanded,       // node: the new node (or the node whose children were all generated)
   Rollout,        // node: where it started; points: body positions; value: its advance (m)
-  BackedUp,       // node: where the backup started; nodes: the path up; value: the score
+  BackedUp,       // node: where the backup started; nodes: the path up; value: the score;
+                  // terms: Sliding-MCTS's J_SimStepL, J_StepExp, J_marginExp, J_disToPar
   MasterBranch,   // nodes: the new master branch from the root (Fast-MCTS); value: its reach
   RootSlid,       // node: the new root, parent: the old one (Sliding-MCTS)
   SearchReset,    // node: the new search root (standard MCTS starts a fresh tree)
@@ -40,6 +42,8 @@ struct SearchEvent {
   std::vector<std::uint32_t> nodes;
   std::vector<double> values;
   std::vector<Vec2> points;
+  std::vector<std::uint32_t> skipped;  // Selected: exhausted children UCB did not consider
+  std::vector<double> terms;           // BackedUp: the unweighted terms of the score
 };
 
 class EventSink {

@@ -86,11 +86,15 @@ public:
     std::uint32_t n = root;
     std::vector<std::uint32_t> path{root};
     std::vector<double> ucb_terms;
+    std::vector<std::uint32_t> skipped;  // for the event only
     while (tree[n].has(kFullyExpanded) && !tree[n].has(kExhausted)) {
       std::uint32_t best = kNoNode;
       double best_u = -std::numeric_limits<double>::infinity();
       for (std::uint32_t c = tree[n].first_child; c != kNoNode; c = tree[c].next_sibling) {
-        if (tree[c].has(kExhausted)) continue;
+        if (tree[c].has(kExhausted)) {
+          if (this->sink_) skipped.push_back(c);
+          continue;
+        }
         const double u = ucb1(tree[c].value, tree[c].visits, tree[n].visits, prm.c_ucb);
         if (u > best_u) {
           best_u = u;
@@ -105,7 +109,15 @@ public:
       path.push_back(n);
       ucb_terms.push_back(best_u);
     }
-    if (this->sink_) this->emit(EventKind::Selected, n, path, ucb_terms);
+    if (this->sink_) {
+      SearchEvent e;
+      e.kind = EventKind::Selected;
+      e.node = n;
+      e.nodes = path;
+      e.values = ucb_terms;
+      e.skipped = std::move(skipped);
+      this->sink_->on_event(std::move(e));
+    }
 
     // Expansion of one random untried action.
     if (!tree[n].has(kFullyExpanded) && !tree[n].has(kExhausted)) {
@@ -153,7 +165,7 @@ public:
         }
         const double score = prm.w_sim_step * j_sim + prm.w_step_exp * sum_step / count +
                              prm.w_margin_exp * sum_margin / count + prm.w_dis_to_par * dom.step(s);
-        backup(c, score, reach);
+        backup(c, score, reach, {j_sim, sum_step / count, sum_margin / count, dom.step(s)});
         if (tree[c].has(kTerminal)) mark_exhausted(c);
       }
     }
@@ -174,7 +186,8 @@ private:
     return true;
   }
 
-  void backup(std::uint32_t c, double score, double reach) {
+  // terms: the unweighted terms of J (for the event only).
+  void backup(std::uint32_t c, double score, double reach, std::vector<double> terms) {
     auto& tree = this->tree_;
     tree[c].value = score;
     tree[c].visits = 1;
@@ -201,7 +214,14 @@ private:
         e.value = values[k];
         this->sink_->on_event(std::move(e));
       }
-      this->emit(EventKind::BackedUp, c, std::move(path), std::move(values), score);
+      SearchEvent e;
+      e.kind = EventKind::BackedUp;
+      e.node = c;
+      e.value = score;
+      e.nodes = std::move(path);
+      e.values = std::move(values);
+      e.terms = std::move(terms);
+      this->sink_->on_event(std::move(e));
     }
   }
 

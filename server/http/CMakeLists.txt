@@ -17,6 +17,7 @@ add_library(hexplan_http STATIC
   event_stream.cpp
   routes_meta.cpp
   routes_runs.cpp
+  routes_nodes.cpp
   static_files.cpp
   server.cpp
   serve_command.cpp

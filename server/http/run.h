@@ -69,6 +69,9 @@ public:
   int streams() const { return streams_.load(); }
   // The finished plan and tree (tree empty once released); false while running.
   bool final_plan(Plan& plan, std::vector<TreeNodeRecord>* tree) const;
+  // One tree node's state for GET /api/runs/{id}/nodes/{n} (routes_nodes.cpp): 404 for
+  // no such node, 409 for a gait or a released tree.
+  json node(std::uint32_t n) const;
 
 private:
   void worker_loop();                    // worker_body(), then worker_running_ = false

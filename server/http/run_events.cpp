@@ -107,7 +107,11 @@ void RunEvents::on_event(SearchEvent&& e) {
       return;
     }
     case EventKind::Selected:
-      if (verbose_) log("select", {{"path", ids(e.nodes)}, {"ucb", e.values}});
+      if (verbose_) {
+        json ev = {{"path", ids(e.nodes)}, {"ucb", e.values}};
+        if (!e.skipped.empty()) ev["skipped"] = ids(e.skipped);
+        log("select", ev);
+      }
       return;
     case EventKind::Expanded:
       if (verbose_) log("expand", {{"node", node_or_null(e.node)}, {"children", ids(e.nodes)}});
@@ -120,7 +124,11 @@ void RunEvents::on_event(SearchEvent&& e) {
       }
       return;
     case EventKind::BackedUp:
-      if (verbose_) log("backup", {{"node", node_or_null(e.node)}, {"path", ids(e.nodes)}, {"values", e.values}, {"score", e.value}});
+      if (verbose_) {
+        json ev = {{"node", node_or_null(e.node)}, {"path", ids(e.nodes)}, {"values", e.values}, {"score", e.value}};
+        if (!e.terms.empty()) ev["terms"] = e.terms;
+        log("backup", ev);
+      }
       return;
     case EventKind::MasterBranch:
       flush_updates();

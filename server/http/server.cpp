@@ -101,6 +101,7 @@ Server::Server(ServerConfig config)
 
   add_meta_routes(ctx_);
   add_run_routes(ctx_);
+  add_node_routes(ctx_);
   add_static_routes(ctx_);
 }
 

@@ -40,6 +40,7 @@ struct Context {
 
 void add_meta_routes(Context& ctx);    // health, methods, params, maps   (routes_meta.cpp)
 void add_run_routes(Context& ctx);     // runs, steps, events, images     (routes_runs.cpp)
+void add_node_routes(Context& ctx);    // one tree node's state           (routes_nodes.cpp)
 void add_static_routes(Context& ctx);  // GET / and web/ files            (static_files.cpp)
 // The file below web_dir a GET of `request_path` serves ("/" is index.html), if any.
 std::optional<std::filesystem::path> static_file(const std::filesystem::path& web_dir, const std::string& request_path);

@@ -34,6 +34,22 @@ async function request(method, path, body) {
   return data;
 }
 
+// GET a binary resource (a PNG); errors as in request().
+async function requestBlob(path) {
+  let res;
+  try {
+    res = await fetch(path);
+  } catch (e) {
+    throw new ApiError(0, 'network', `the server did not answer (${e.message})`);
+  }
+  if (!res.ok) {
+    let err = null;
+    try { err = (await res.json()).error; } catch { err = null; }
+    throw new ApiError(res.status, err ? err.code : 'http_' + res.status, err ? err.message : `GET ${path}: HTTP ${res.status}`);
+  }
+  return res.blob();
+}
+
 export const api = {
   health: () => request('GET', '/api/health'),
   methods: () => request('GET', '/api/methods'),
@@ -48,6 +64,8 @@ export const api = {
   step: (id, iterations) => request('POST', `/api/runs/${encodeURIComponent(id)}/step`, { iterations }),
   pause: (id) => request('POST', `/api/runs/${encodeURIComponent(id)}/pause`, {}),
   resume: (id) => request('POST', `/api/runs/${encodeURIComponent(id)}/resume`, {}),
+  node: (id, node) => request('GET', `/api/runs/${encodeURIComponent(id)}/nodes/${node}`),
+  image: (id, query) => requestBlob(`/api/runs/${encodeURIComponent(id)}/image.png?${query}`),
 };
 
 // Follows a run's event stream. `onEvents(array)` gets every batch in order (the first holds

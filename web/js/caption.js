@@ -16,28 +16,51 @@ export function ucb(value, visits, parentVisits, c) {
   return value + c * Math.sqrt((2 * Math.log(Math.max(1, parentVisits))) / visits);
 }
 
+// The choices a select event made, level by level, with the numbers UCB compared: for each
+// node on the path (but the last), every child with its visits n, value (X = passes / n for
+// standard MCTS, max J for Sliding-MCTS), exploration term C·sqrt(2 ln N / n) and UCB, the
+// chosen one marked and the children the search skipped as exhausted (ev.skipped).
+export function selectLevels(ev, tree, c) {
+  const path = ev.path || [];
+  const skipped = new Set(ev.skipped || []);
+  const levels = [];
+  for (let k = 1; k < path.length; k++) {
+    const parent = path[k - 1], chosen = path[k];
+    const N = tree.has(parent) ? tree.visits[parent] : 0;
+    const rows = [];
+    let nskip = 0;
+    if (tree.has(parent)) {
+      for (let s = tree.first[parent]; s !== NONE; s = tree.next[s]) {
+        const n = tree.visits[s], mean = tree.value[s];
+        const explore = n ? c * Math.sqrt((2 * Math.log(Math.max(1, N))) / n) : Infinity;
+        const skip = skipped.has(s);
+        if (skip) nskip++;
+        rows.push({ id: s, visits: n, mean, explore, ucb: n ? mean + explore : Infinity, skipped: skip, chosen: s === chosen });
+      }
+    }
+    levels.push({ parent, chosen, parentVisits: N, c, rows, skipped: nskip, ucb: ev.ucb ? ev.ucb[k - 1] : NaN });
+  }
+  return levels;
+}
+
 export function captionSelect(ev, tree, method, c) {
   const path = ev.path || [];
   if (path.length <= 1) {
     return `<b>Select.</b> The root (node ${path[0] ?? '?'}) still has untried actions, so the search stops there and expands it.`;
   }
+  const levels = selectLevels(ev, tree, c);
   const parts = [];
-  for (let k = 1; k < path.length && k <= 4; k++) {
-    const parent = path[k - 1], child = path[k];
-    const chosen = ev.ucb ? ev.ucb[k - 1] : NaN;
-    let runner = null, runnerU = -Infinity, sibs = 0;
-    if (tree.has(parent)) {
-      for (let s = tree.first[parent]; s !== NONE; s = tree.next[s]) {
-        if (s === child) continue;
-        sibs++;
-        const vv = tree.value[s];
-        const u = ucb(vv, tree.visits[s], tree.visits[parent], c);
-        if (u > runnerU) { runnerU = u; runner = s; }
-      }
-    }
-    const margin = runner !== null && Number.isFinite(chosen) && Number.isFinite(runnerU) ? ` by ${f3(chosen - runnerU)} over node ${runner} (${f3(runnerU)})` : runner === null ? ' (its only child)' : '';
-    parts.push(`at depth ${k - 1} UCB picked node ${child} with ${f3(chosen)}${margin}${sibs ? `, among ${sibs + 1} children` : ''}`);
-  }
+  levels.slice(0, 4).forEach((L, k) => {
+    const chosen = Number.isFinite(L.ucb) || L.ucb === Infinity ? L.ucb : NaN;
+    // the runner-up among the children UCB actually compared (exhausted ones are skipped)
+    let runner = null;
+    for (const r of L.rows) if (!r.chosen && !r.skipped && (runner === null || r.ucb > runner.ucb)) runner = r;
+    const considered = L.rows.filter((r) => !r.skipped).length;
+    const margin = runner !== null && Number.isFinite(chosen) && Number.isFinite(runner.ucb)
+      ? ` by ${f3(chosen - runner.ucb)} over node ${runner.id} (${f3(runner.ucb)})`
+      : runner === null ? (L.skipped ? ' (the only child not exhausted)' : ' (its only child)') : '';
+    parts.push(`at depth ${k} UCB picked node ${L.chosen} with ${f3(chosen)}${margin}${considered > 1 ? `, among ${considered} children` : ''}${L.skipped ? ` (${L.skipped} exhausted skipped)` : ''}`);
+  });
   if (path.length > 5) parts.push(`… ${path.length - 5} more levels`);
   return `<b>Select.</b> Starting at the root, ${parts.join('; ')}. It stops at node ${path[path.length - 1]}, which is not fully expanded yet.`;
 }

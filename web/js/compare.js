@@ -3,6 +3,7 @@
 // (and all together on the main map). At most four runs go at once (the server's cap);
 // the rest wait for a slot.
 import { api } from './api.js';
+import { fmtCount } from './ui.js';
 
 export const COMPARE_COLOURS = {
   tripod: '#8d6e63', wave: '#9e9d24', 'free-gait': '#00897b', mcts: '#5e35b1',
@@ -13,7 +14,7 @@ const MAX_PARALLEL = 4;
 export class Compare {
   constructor(els, ctx) {
     this.els = els;   // {methods, grid, run, clear}
-    this.ctx = ctx;   // {methods(), body(method), doc, changed(), message()}
+    this.ctx = ctx;   // {body(method), doc, changed(), message(), open(id, method)}
     this.entries = [];
     this.generation = 0;
     els.run.addEventListener('click', () => this.start());
@@ -95,7 +96,10 @@ export class Compare {
     const grid = this.els.grid;
     grid.innerHTML = '';
     if (!this.entries.length) return;
-    grid.appendChild(this.table());
+    const wrap = document.createElement('div');
+    wrap.className = 'compare-table-wrap';
+    wrap.appendChild(this.table());
+    grid.appendChild(wrap);
     for (const e of this.entries) {
       const card = document.createElement('div');
       card.className = 'compare-card'; card.dataset.method = e.method;
@@ -104,6 +108,14 @@ export class Compare {
       const sw = document.createElement('i'); sw.className = 'swatch'; sw.style.background = COMPARE_COLOURS[e.method] || '#555';
       title.appendChild(sw); title.appendChild(document.createTextNode(e.method));
       const st = document.createElement('span'); st.textContent = e.result ? e.result.status : e.status;
+      if (e.plan && e.id) {
+        // opens this run in the main view: its plan, and its tree while the server holds it
+        const open = document.createElement('button');
+        open.className = 'small'; open.textContent = 'open'; open.dataset.open = e.method;
+        open.title = `Show ${e.method}'s plan (and tree) in the main view`;
+        open.addEventListener('click', () => this.ctx.open(e.id, e.method));
+        st.appendChild(open);
+      }
       h.appendChild(title); h.appendChild(st);
       const cv = document.createElement('canvas');
       const m = document.createElement('div'); m.className = 'm';
@@ -121,7 +133,9 @@ export class Compare {
     const head = document.createElement('tr');
     for (const [name] of cols) { const th = document.createElement('th'); th.textContent = name; head.appendChild(th); }
     t.appendChild(head);
-    const done = this.entries.filter((e) => e.result);
+    // "best" only among the runs that reached the goal: a run that failed quickly is not
+    // the fastest, and one that got stuck has no meaningful step statistics
+    const done = this.entries.filter((e) => e.result && e.result.reached_goal);
     for (const e of this.entries) {
       const tr = document.createElement('tr');
       tr.dataset.method = e.method;
@@ -130,9 +144,10 @@ export class Compare {
         if (!get) { td.textContent = e.method + (e.result && e.result.reached_goal ? ' ✓' : ''); td.style.color = COMPARE_COLOURS[e.method]; }
         else if (e.result) {
           const v = get(e.result);
-          td.textContent = Number.isInteger(v) ? String(v) : Number(v).toFixed(name === 'time s' ? 3 : 2);
+          td.textContent = name === 'nodes' ? fmtCount(v) : Number.isInteger(v) ? String(v) : Number(v).toFixed(name === 'time s' ? 3 : 2);
           td.dataset.col = name;
-          if (best && done.length > 1) {
+          td.title = String(v);
+          if (best && done.length >= 1 && this.entries.length > 1 && e.result.reached_goal) {
             const vals = done.map((d) => get(d.result));
             const b = best === 'max' ? Math.max(...vals) : Math.min(...vals);
             if (v === b) td.className = 'best';
@@ -156,11 +171,22 @@ export class Compare {
     const ox = (r.width - s * (b.xmax - b.xmin)) / 2, oy = (r.height - s * (b.ymax - b.ymin)) / 2;
     const P = (x, y) => [ox + (x - b.xmin) * s, oy + (b.ymax - y) * s];
     ctx.fillStyle = '#fff'; ctx.fillRect(ox, oy, s * (b.xmax - b.xmin), s * (b.ymax - b.ymin));
-    for (const h of map.holes || []) {
-      if (h.shape !== 'rect') continue;
-      const [x0, y0] = P(h.min[0], h.max[1]), [x1, y1] = P(h.max[0], h.min[1]);
-      ctx.fillStyle = '#f3d6d6'; ctx.fillRect(x0, y0, x1 - x0, y1 - y0);
-    }
+    // regions (foothold areas) green, then holes red on top, every shape kind
+    const shape = (sh) => {
+      ctx.beginPath();
+      if (sh.shape === 'rect') {
+        const [x0, y0] = P(sh.min[0], sh.max[1]), [x1, y1] = P(sh.max[0], sh.min[1]);
+        ctx.rect(x0, y0, x1 - x0, y1 - y0);
+      } else if (sh.shape === 'circle') {
+        const [cx, cy] = P(sh.center[0], sh.center[1]);
+        ctx.arc(cx, cy, sh.radius * s, 0, Math.PI * 2);
+      } else if (sh.shape === 'polygon') {
+        sh.vertices.forEach((v, k) => { const [x, y] = P(v[0], v[1]); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
+        ctx.closePath();
+      }
+    };
+    for (const g of map.regions || []) { shape(g); ctx.fillStyle = '#dcefdc'; ctx.fill(); }
+    for (const h of map.holes || []) { shape(h); ctx.fillStyle = '#f3d6d6'; ctx.fill(); }
     ctx.fillStyle = '#555';
     for (const p of map.points || []) { const [x, y] = P(p[0], p[1]); ctx.fillRect(x - 0.5, y - 0.5, 1.2, 1.2); }
     const [gx, gy] = P(map.goal.x, map.goal.y);
@@ -179,7 +205,7 @@ export class Compare {
     return this.entries.filter((e) => e.plan).map((e) => ({ method: e.method, colour: COMPARE_COLOURS[e.method] || '#333', points: e.plan.states.map((s) => s.body) }));
   }
   snapshot() {
-    return this.entries.map((e) => ({ method: e.method, status: e.result ? e.result.status : e.status, advance: e.result ? e.result.advance : null, steps: e.result ? e.result.steps : null }));
+    return this.entries.map((e) => ({ method: e.method, id: e.id, reached: e.result ? e.result.reached_goal : null, status: e.result ? e.result.status : e.status, advance: e.result ? e.result.advance : null, steps: e.result ? e.result.steps : null }));
   }
 }
 

@@ -1,8 +1,8 @@
 // The gait chart (paper Fig. 13): one row per leg, one column per committed transition;
-// support yellow, swing black, fault red. Columns are appended as steps commit; hovering a
+// support yellow, swing black, broken red, held up for want of a foothold grey. Columns are appended as steps commit; hovering a
 // column shows that step, clicking it moves the playback there.
 
-const COLOURS = { support: '#f2c200', swing: '#1b1b1b', fault: '#d32f2f' };
+const COLOURS = { support: '#f2c200', swing: '#1b1b1b', fault: '#d32f2f', held: '#9e9e9e' };
 const LEFT = 30, TOP = 6, BOTTOM = 16;
 
 export class GaitChart {
@@ -10,7 +10,7 @@ export class GaitChart {
     this.canvas = canvas;
     this.tip = tip;
     this.ctx = canvas.getContext('2d');
-    this.columns = [];   // columns[k-1] = six of "support" | "swing" | "fault" for transition k
+    this.columns = [];   // columns[k-1] = six of "support" | "swing" | "fault" (broken) | "held" for transition k
     this.cursor = -1;    // highlighted transition (1-based), -1 for none
     this.hoverCol = -1;
     this.onPick = null;  // (k) => void
@@ -124,13 +124,14 @@ export class GaitChart {
 }
 
 // The gait chart of a plan's states: for transition k, a leg is support when states[k].support
-// says so, fault when it ends up and faulty, otherwise swing.
-export function gaitFromStates(states) {
+// says so; when it ends up and faulty, fault if it is broken (a leg of `broken`, 1-6) and
+// held (held up: no foothold it could reach) otherwise; else swing.
+export function gaitFromStates(states, broken = new Set()) {
   const cols = [];
   for (let k = 1; k < states.length; k++) {
     const s = states[k];
     cols.push(Array.from({ length: 6 }, (_, i) =>
-      s.support && s.support[i] ? 'support' : s.fault && s.fault[i] ? 'fault' : 'swing'));
+      s.support && s.support[i] ? 'support' : s.fault && s.fault[i] ? (broken.has(i + 1) ? 'fault' : 'held') : 'swing'));
   }
   return cols;
 }

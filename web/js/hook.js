@@ -14,7 +14,10 @@ export function installHook(app, parts) {
       status: run.uiStatus,
       run: r ? { id: r.id, mode: r.mode, method: r.method, status: r.status, progress: r.progress ? { ...r.progress } : null, result: r.result ? { ...r.result } : null } : null,
       iterations: run.iterations,
-      tree: { nodes: t.count, root: t.root, shown: treeView.lay ? treeView.lay.nodes : 0, masterBranch: t.masterBranch.length, selected: treeView.selected },
+      tree: { nodes: t.count, root: t.root, shown: treeView.lay ? treeView.lay.nodes : 0, folded: treeView.lay ? treeView.lay.collapsed : 0, masterBranch: t.masterBranch.length, selected: treeView.selected, autoFit: treeView.autoFit, top: treeView.lay ? treeView.lay.top : -1 },
+      teach: run.teach ? structuredClone(run.teach) : null,
+      nodeState: app.nodeState ? structuredClone(app.nodeState) : null,
+      hash: location.hash,
       committedSteps: Math.max(0, (run.plan ? run.plan.states.length : run.states.filter(Boolean).length) - 1),
       gait: gait.rows(),
       gaitColumns: gait.columns.length,
@@ -89,6 +92,12 @@ export function installHook(app, parts) {
       const tv = treeView;
       if (!tv.store.has(id) || !tv.store.inScope[id]) return null;
       return [tv.px(id) / tv.dpr, tv.py(id) / tv.dpr];
+    },
+    // The tree view's canvas rectangle holds the search root's place on screen (CSS px).
+    treeTop: () => {
+      const tv = treeView;
+      if (!tv.lay || !tv.store.has(tv.lay.top)) return null;
+      return [tv.px(tv.lay.top) / tv.dpr, tv.py(tv.lay.top) / tv.dpr];
     },
     gaitCell: (k, leg) => {
       const g = gait.geometry();

@@ -64,6 +64,16 @@ export function installMapLayers(view, app) {
     linePath(ctx, v, path.map((a) => [app.tree.x[a], app.tree.y[a]]));
     ctx.strokeStyle = 'rgba(173,20,87,0.85)'; ctx.lineWidth = 2; ctx.stroke();
     const robot = app.robot();
+    const st = app.nodeState();
+    if (st && st.id === id) {
+      // the server's state of the node: the whole robot as it stands there
+      const pose = {
+        body: st.body, feet: st.feet, contact: st.contact, fault: st.fault, support: st.support || st.contact,
+        lift: st.contact.map((c) => (c ? 0 : robot.swing_clearance)),
+      };
+      drawRobot(ctx, v, pose, { robot, broken: app.broken(), bmMin: app.bmMin(), sectors: false, polygons: true, alpha: 0.85, hoverLeg: -1, label: `node ${id} · SM ${st.margin.toFixed(3)} m` });
+      return;
+    }
     drawGhostBody(ctx, v, robot, app.tree.x[id], app.tree.y[id], 0, '#ad1457', 0.9);
     const sup = app.tree.node(id).support;
     for (let i = 0; i < LEGS; i++) {

@@ -4,6 +4,8 @@
 import { LEGS, legFrame, supportGeometry, centroidArea } from './geom.js';
 
 export const LEG_COLOURS = ['#1565c0', '#2e7d32', '#6a1b9a', '#ef6c00', '#00838f', '#ad1457'];
+// a leg held up for want of a foothold (not broken): grey and dotted
+export const HELD_COLOUR = '#8a8a8a';
 
 // pose: { body:[x,y,yaw], feet:[[x,y]x6], lift:[m x6], contact:[bool x6], fault:[bool x6],
 //         support:[bool x6] (the legs whose polygon to show) }
@@ -79,14 +81,16 @@ export function drawRobot(ctx, view, pose, opts) {
     const foot = pose.feet[i];
     const lift = pose.lift ? pose.lift[i] : 0;
     const broken = opts.broken.has(i + 1);
+    // up and faulty: broken (red, dashed, crossed) or held up for want of a foothold (grey, dotted)
     const fault = broken || (pose.fault && pose.fault[i]);
+    const held = fault && !broken;
     const down = pose.contact ? pose.contact[i] && lift <= 1e-6 : !fault;
-    const col = fault ? '#d32f2f' : LEG_COLOURS[i];
+    const col = held ? HELD_COLOUR : fault ? '#d32f2f' : LEG_COLOURS[i];
     const [h1, h2] = view.w2s(f.hip[0], f.hip[1]);
     const [c1, c2] = view.w2s(f.apex[0], f.apex[1]);
     const [f1, f2] = view.w2s(foot[0], foot[1]);
     ctx.strokeStyle = col; ctx.lineWidth = opts.hoverLeg === i ? 3.5 : 2.2;
-    ctx.setLineDash(fault ? [4, 3] : []);
+    ctx.setLineDash(held ? [1.5, 2.5] : fault ? [4, 3] : []);
     ctx.beginPath(); ctx.moveTo(h1, h2); ctx.lineTo(c1, c2); ctx.lineTo(f1, f2); ctx.stroke();
     ctx.setLineDash([]);
     const r0 = Math.max(2.5, robot.foot_radius * s * 1.6);
@@ -100,7 +104,7 @@ export function drawRobot(ctx, view, pose, opts) {
       ctx.beginPath(); ctx.arc(f1, f2, 1.5, 0, Math.PI * 2); ctx.fillStyle = 'rgba(0,0,0,0.35)'; ctx.fill();
       ctx.beginPath(); ctx.arc(f1, f2, ring, 0, Math.PI * 2);
       ctx.strokeStyle = col; ctx.lineWidth = 1.8; ctx.stroke();
-      if (fault) {
+      if (fault && !held) {
         ctx.beginPath();
         ctx.moveTo(f1 - ring * 0.6, f2 - ring * 0.6); ctx.lineTo(f1 + ring * 0.6, f2 + ring * 0.6);
         ctx.moveTo(f1 + ring * 0.6, f2 - ring * 0.6); ctx.lineTo(f1 - ring * 0.6, f2 + ring * 0.6);

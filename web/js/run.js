@@ -53,13 +53,51 @@ export class RunController {
     this.oldValues.clear();
     this.highlights = {};
     this.captions = [];
+    this.teach = null;
+    this.commitRun = null;
     this.plan = null;
     this.error = null;
     this.run = null;
+    this.finishedId = null;
     this.hooks.gait(null);
     this.hooks.tree();
     this.hooks.caption('');
+    this.hooks.teach();
     this.hooks.phase(null);
+  }
+
+  // A parameter as this run uses it: the value sent with the run, else the default.
+  paramValue(name) {
+    return this.params[name] !== undefined ? this.params[name] : this.hooks.paramDefault(name);
+  }
+
+  // Shows an existing run (e.g. one of a comparison) through its event stream: the
+  // snapshot brings its tree (while the server holds it) and states, and an ended run's
+  // plan is fetched after it. Returns true when the run exists.
+  async open(id, method) {
+    this.reset();
+    this.busy = true;
+    this.hooks.changed();
+    try {
+      const r = await api.run(id);
+      this.params = r.params || {};
+      this.method = method || r.method;
+      this.run = { id, mode: r.mode, method: r.method, status: r.status, progress: r.progress, result: r.result, seed: r.seed };
+      this.brokenAtStart = r.broken_legs || [];
+      this.setStatus(this.mapStatus(r.status));
+      this.stream = followRun(id, { onEvents: (evs) => this.onEvents(evs), onError: () => this.streamLost() });
+      await Promise.race([this.stream.ready, new Promise((res) => setTimeout(res, 3000))]);
+      return true;
+    } catch (e) {
+      this.error = e;
+      this.hooks.error(e);
+      this.setStatus('error');
+      return false;
+    } finally {
+      this.busy = false;
+      this.hooks.tree();
+      this.hooks.changed();
+    }
   }
 
   // body: the POST /api/runs body. Returns true when created.
@@ -67,6 +105,7 @@ export class RunController {
     this.reset();
     this.params = body.params || {};
     this.method = body.method;
+    this.finishedId = null;
     this.setStatus(body.mode === 'step' ? 'paused' : 'running');
     this.busy = true;
     try {
@@ -240,7 +279,7 @@ export class RunController {
   apply(ev) {
     const t = this.tree;
     const m = this.method || '';
-    const c = this.params.c_ucb ?? 0.3;
+    const c = this.paramValue('c_ucb');
     switch (ev.type) {
       case 'node_added':
         t.add(ev);
@@ -251,19 +290,23 @@ export class RunController {
         break;
       case 'select':
         this.finishRolloutGroup();
-        this.highlights = { select: { path: ev.path || [], ucb: ev.ucb || [] } };
+        this.highlights = { select: { path: ev.path || [], ucb: ev.ucb || [], skipped: ev.skipped || [] } };
         this.captions = [cap.captionSelect(ev, t, m, c)];
+        // the numbers UCB compared, from the tree as it is before this iteration's backup
+        this.teach = { select: { path: ev.path || [], levels: cap.selectLevels(ev, t, c) } };
         this.hooks.phase('select');
         break;
       case 'expand':
         this.highlights.expanded = ev.node;
         if (m.startsWith('fast')) this.highlights = { expanded: ev.node };
         this.captions.push(cap.captionExpand(ev, t, m));
+        if (this.teach) this.teach.expanded = ev.node;
         this.hooks.phase('expand');
         break;
       case 'rollout':
         this.rolloutGroup.push(ev);
         this.highlights.rollout = ev.node;
+        if (this.teach) this.teach.rollout = { node: ev.node, advance: ev.advance, steps: Math.max(0, (ev.points || []).length - 1) };
         this.hooks.rollout(ev, this.rolloutGroup.length === 1);
         this.hooks.phase('rollout');
         break;
@@ -272,6 +315,7 @@ export class RunController {
         const old = (ev.path || []).map((id) => this.oldValues.get(id));
         this.highlights.backup = { path: ev.path || [], values: ev.values || [], old };
         this.captions.push(cap.captionBackup(ev, this.oldValues, m));
+        if (this.teach) this.teach.backup = { node: ev.node, score: ev.score, terms: ev.terms || null, path: ev.path || [] };
         this.hooks.phase('backup');
         break;
       }
@@ -289,6 +333,7 @@ export class RunController {
       case 'search_reset':
         t.reset();
         t.root = ev.root;
+        t.version++; t.structVersion++;
         this.highlights = {};
         this.captions.push(`<b>New search.</b> Standard MCTS starts a fresh tree at the end of the committed path.`);
         break;
@@ -343,6 +388,7 @@ export class RunController {
     else if (PHASE_TYPES.has(ev.type) || ev.type === 'root_slid' || ev.type === 'search_reset' || ev.type === 'step_committed') {
       if (this.captions.length > 8) this.captions = this.captions.slice(-8);
       this.hooks.caption(this.captions.join('<br>'));
+      this.hooks.teach();
     }
   }
 
@@ -367,7 +413,7 @@ export class RunController {
   }
 
   finish(r) {
-    if (this.finishedId === this.run.id) return; // the stream's end and a poll may both get here
+    if (!this.run || this.finishedId === this.run.id) return; // the stream's end and a poll may both get here
     if (r.plan) this.finishedId = this.run.id;
     this.flushQueue();
     this.run.status = r.status;

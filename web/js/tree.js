@@ -1,17 +1,22 @@
 // The search tree as the client holds it: structure-of-arrays in growable typed arrays
 // indexed by the server's node id (ids are arena indices, so they are dense), no object per
-// node. Adding a node is O(depth): it links the node under its parent and keeps every
-// ancestor's leaf count current; the layout (a tidy top-down layout where each subtree
-// gets a width proportional to its leaves) is then one O(subtree) pass, run at most once
-// per frame and only when something changed.
+// node. Adding a node is O(1): it links the node under its parent; the layout (a tidy
+// top-down layout where each subtree gets a width proportional to its shown leaves, wide
+// fans folded) is a few O(subtree) passes, run at most once per frame and only when
+// something changed.
 
 const NONE = -1;
+const ARRAYS = ['present', 'parent', 'first', 'last', 'next', 'depth', 'visits', 'value', 'step', 'advance', 'x', 'y',
+  'support', 'lx', 'inScope', 'left', 'order'];
 
 export class TreeStore {
   constructor() { this.reset(); }
 
+  // Drops every node: fresh arrays (the old ones may be larger than 1,024 slots and hold
+  // stale flags, so nothing of them is kept).
   reset() {
     this.cap = 0;
+    for (const k of ARRAYS) this[k] = null;
     this.count = 0;
     this.maxId = -1;
     this.root = NONE;       // the current search root (sliding root, this search's root)
@@ -46,7 +51,6 @@ export class TreeStore {
     this.x = f(Float32Array, this.x);
     this.y = f(Float32Array, this.y);
     this.support = f(Uint8Array, this.support);
-    this.leaves = f(Int32Array, this.leaves);
     this.lx = f(Float32Array, this.lx); // layout: centre of the node's interval, in leaf units
     this.inScope = f(Uint8Array, this.inScope);
     this.left = new Float64Array(cap);
@@ -76,15 +80,12 @@ export class TreeStore {
     this.y[id] = n.y || 0;
     this.support[id] = supportMask(n.support);
     this.first[id] = this.last[id] = this.next[id] = NONE;
-    this.leaves[id] = 1;
     if (p === NONE || !this.present[p]) {
       if (this.treeRoot === NONE || p === NONE) this.treeRoot = id;
       if (this.root === NONE) this.root = id;
     } else {
-      const hadChildren = this.first[p] !== NONE;
-      if (hadChildren) this.next[this.last[p]] = id; else this.first[p] = id;
+      if (this.first[p] !== NONE) this.next[this.last[p]] = id; else this.first[p] = id;
       this.last[p] = id;
-      if (hadChildren) for (let a = p; a !== NONE; a = this.parent[a]) this.leaves[a]++;
     }
     this.noteValue(this.value[id], this.visits[id]);
     this.version++; this.structVersion++;
@@ -129,30 +130,77 @@ export class TreeStore {
   }
 
   // Lays out the subtree of `top` (the search root, or the whole tree): fills lx for the
-  // nodes in it and inScope. Returns {top, width (leaves), maxDepth, minDepth, nodes, order}
-  // where order lists the laid-out ids in DFS order (parents before children).
-  layout(top) {
+  // nodes in it and inScope. A wide fan (more than FAN children) shows its children that
+  // have children of their own, the `pinned` ones (highlighted or clicked) and its most
+  // visited leaves up to FAN; the other leaves fold into one slot with their count
+  // (fold[id], at lx position foldX[id]). Each shown subtree gets a width proportional to
+  // its shown leaves. Returns {top, width (leaf slots), maxDepth, minDepth, nodes,
+  // collapsed (leaves folded), folds (ids with a fold), order} where order lists the laid
+  // out ids in DFS order (parents before children). Two O(subtree) passes.
+  layout(top, pinned = null) {
     const t0 = performance.now();
-    if (!this.has(top)) return { top, width: 0, nodes: 0, maxDepth: 0, minDepth: 0, order: new Int32Array(0), ms: 0 };
+    if (!this.has(top)) return { top, width: 0, nodes: 0, maxDepth: 0, minDepth: 0, collapsed: 0, folds: [], order: new Int32Array(0), ms: 0 };
+    if (!this.fold || this.fold.length < this.cap) { this.fold = new Int32Array(this.cap); this.foldX = new Float32Array(this.cap); this.wid = new Float64Array(this.cap); }
     this.inScope.fill(0, 0, this.maxId + 1);
-    const order = this.order, left = this.left;
-    let n = 0;
+    const order = this.order, left = this.left, wid = this.wid, fold = this.fold;
+    let n = 0, collapsed = 0;
+    const folds = [];
+    // pass 1: preorder of the shown nodes, marking the folded leaves
     const stack = [top];
-    left[top] = 0;
     let maxDepth = this.depth[top];
+    const kids = [];
     while (stack.length) {
       const id = stack.pop();
       order[n++] = id;
       this.inScope[id] = 1;
-      this.lx[id] = left[id] + this.leaves[id] / 2;
+      fold[id] = 0;
       if (this.depth[id] > maxDepth) maxDepth = this.depth[id];
-      // children left to right in the order they were added
-      let x = left[id];
-      for (let c = this.first[id]; c !== NONE; c = this.next[c]) { left[c] = x; x += this.leaves[c]; stack.push(c); }
+      kids.length = 0;
+      for (let c = this.first[id]; c !== NONE; c = this.next[c]) kids.push(c);
+      if (kids.length <= FAN) {
+        for (let j = kids.length - 1; j >= 0; j--) stack.push(kids[j]);
+        continue;
+      }
+      // a wide fan: interior and pinned children always, then the most visited leaves
+      let keep = 0;
+      for (const c of kids) if (this.first[c] !== NONE || (pinned && pinned.has(c))) keep++;
+      const leaves = kids.filter((c) => !(this.first[c] !== NONE || (pinned && pinned.has(c))));
+      leaves.sort((a, b) => this.visits[b] - this.visits[a]);
+      const room = Math.max(0, FAN - 1 - keep);
+      const shownLeaf = new Set(leaves.slice(0, room));
+      fold[id] = leaves.length - shownLeaf.size;
+      collapsed += fold[id];
+      if (fold[id]) folds.push(id);
+      for (let j = kids.length - 1; j >= 0; j--) {
+        const c = kids[j];
+        if (this.first[c] !== NONE || (pinned && pinned.has(c)) || shownLeaf.has(c)) stack.push(c);
+        else this.inScope[c] = 2; // folded (not drawn): marked so the push below skips it
+      }
     }
-    return { top, width: this.leaves[top], nodes: n, maxDepth, minDepth: this.depth[top], order: order.subarray(0, n), ms: performance.now() - t0 };
+    // pass 2: widths, children before parents (reverse preorder)
+    for (let k = n - 1; k >= 0; k--) {
+      const id = order[k];
+      let w = fold[id] ? 1 : 0;
+      for (let c = this.first[id]; c !== NONE; c = this.next[c]) if (this.inScope[c] === 1) w += wid[c];
+      wid[id] = w || 1;
+    }
+    // pass 3: positions, parents before children
+    left[top] = 0;
+    for (let k = 0; k < n; k++) {
+      const id = order[k];
+      this.lx[id] = left[id] + wid[id] / 2;
+      let x = left[id];
+      for (let c = this.first[id]; c !== NONE; c = this.next[c]) if (this.inScope[c] === 1) { left[c] = x; x += wid[c]; }
+      if (fold[id]) this.foldX[id] = x + 0.5;
+    }
+    for (let k = 0; k < n; k++) { const id = order[k]; for (let c = this.first[id]; c !== NONE; c = this.next[c]) if (this.inScope[c] === 2) this.inScope[c] = 0; }
+    return { top, width: wid[top], nodes: n, maxDepth, minDepth: this.depth[top], collapsed, folds, order: order.subarray(0, n), ms: performance.now() - t0 };
   }
+
 }
+
+// A node with more children than this shows only some of its leaves (see layout()).
+export const FAN = 12;
 
 export function supportMask(s) {
   if (typeof s === 'number') return s & 63;

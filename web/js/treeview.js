@@ -22,6 +22,7 @@ export const valueColour = (t) => {
 const EDGE = (255 << 24) | (0xc8 << 16) | (0xc2 << 8) | 0xbc;
 const EDGE_DIM = (255 << 24) | (0xec << 16) | (0xea << 8) | 0xe8;
 const BG = (255 << 24) | (0xfd << 16) | (0xfc << 8) | 0xfb;
+const FOLD = (255 << 24) | (0x8a << 16) | (0x80 << 8) | 0x78;
 
 export class TreeView {
   constructor(canvas, store) {
@@ -77,7 +78,14 @@ export class TreeView {
       if (sameTop && this.store.count > 20000 && now - (this.layAt || 0) < 120 && !this.forceLayout) {
         if (!this.relayTimer) this.relayTimer = setTimeout(() => { this.relayTimer = null; this.invalidate(); }, 130);
       } else {
-        this.lay = this.store.layout(this.topNode());
+        // Zoomed or panned by hand and the top moved (the sliding root slid, a new search
+        // began): keep the zoom and put the new top where the old one was on screen, so the
+        // view follows the search root instead of staring at where it used to be.
+        const top = this.topNode();
+        const follow = !this.autoFit && this.lay && this.lay.top !== top && this.store.has(this.lay.top);
+        const oldX = follow ? this.px(this.lay.top) : 0, oldY = follow ? this.py(this.lay.top) : 0;
+        this.lay = this.store.layout(top, this.pinned());
+        if (follow) { this.tx += oldX - this.px(top); this.ty += oldY - this.py(top); }
         this.layKey = key;
         this.layAt = now;
         this.layScope = this.scope;
@@ -87,11 +95,22 @@ export class TreeView {
     if (this.autoFit) this.doFit();
     return this.lay;
   }
+  // Nodes a fold must not hide: the phase highlights and the clicked node.
+  pinned() {
+    const h = this.hl || {}, p = new Set();
+    if (h.select && h.select.path) for (const id of h.select.path) p.add(id);
+    if (h.expanded !== undefined) p.add(h.expanded);
+    if (h.rollout !== undefined) p.add(h.rollout);
+    if (this.selected !== NONE) for (let a = this.selected; a !== NONE; a = this.store.parent[a]) p.add(a);
+    return p;
+  }
   doFit() {
     const L = this.lay, W = this.w * this.dpr, H = this.h * this.dpr, pad = 14 * this.dpr;
     const levels = Math.max(1, L.maxDepth - L.minDepth);
     this.kx = L.width > 0 ? (W - 2 * pad) / L.width : 1;
-    this.ky = Math.min(48 * this.dpr, (H - 2 * pad - 24 * this.dpr) / levels);
+    // the whole height of the panel: levels spread down to the bottom (a shallow tree's
+    // levels stop at 120 px apart)
+    this.ky = Math.min(120 * this.dpr, (H - 2 * pad - 24 * this.dpr) / levels);
     this.tx = pad; this.ty = pad + 22 * this.dpr - L.minDepth * this.ky;
   }
   // Device-pixel position of a node.
@@ -127,17 +146,25 @@ export class TreeView {
       // edges as elbows: parent down to mid-level, one bar across its children, a stub down
       // to each child; a fan of k children costs about k * ky/2 + its width in pixels
       const half = this.ky / 2;
+      const scope = s.inScope, fold = s.fold;
       for (let k = 0; k < L.nodes; k++) {
         const id = order[k];
-        const f = s.first[id];
-        if (f === NONE) continue;
+        if (s.first[id] === NONE) continue;
+        // the shown children (a wide fan's folded leaves are not) and the fold slot
+        let f = NONE, l = NONE;
+        for (let c = s.first[id]; c !== NONE; c = s.next[c]) if (scope[c]) { if (f === NONE) f = c; l = c; }
+        const folded = fold[id] > 0;
         const col = inRoot && !inRoot[id] ? EDGE_DIM : EDGE;
         const x0 = this.tx + lx[id] * this.kx, y0 = this.ty + depth[id] * this.ky, ym = y0 + half;
+        const xfold = folded ? this.tx + s.foldX[id] * this.kx : NaN;
+        if (f === NONE && !folded) continue;
         vline(buf, W, H, x0, y0, ym, col);
-        const xf = this.tx + lx[f] * this.kx, xl = this.tx + lx[s.last[id]] * this.kx;
+        const xf = f !== NONE ? this.tx + lx[f] * this.kx : xfold, xl = folded ? xfold : this.tx + lx[l] * this.kx;
         hline(buf, W, H, Math.min(xf, x0), Math.max(xl, x0), ym, col);
+        if (folded) fill(buf, W, H, xfold - 2 * this.dpr, ym + half - 2 * this.dpr, xfold + 2 * this.dpr, ym + half + 2 * this.dpr, FOLD);
+        if (f === NONE) continue;
         if (this.kx >= 0.5) {
-          for (let c = f; c !== NONE; c = s.next[c]) vline(buf, W, H, this.tx + lx[c] * this.kx, ym, ym + half, inRoot && !inRoot[c] ? EDGE_DIM : EDGE);
+          for (let c = f; c !== NONE; c = s.next[c]) if (scope[c]) vline(buf, W, H, this.tx + lx[c] * this.kx, ym, ym + half, inRoot && !inRoot[c] ? EDGE_DIM : EDGE);
         } else if (xl - xf < 1) {
           vline(buf, W, H, xf, ym, ym + half, col);
         } else {
@@ -211,7 +238,7 @@ export class TreeView {
     ctx.textAlign = 'left';
   }
 
-  drawOverlays() {
+  drawOverlays(L) {
     const ctx = this.ctx, s = this.store, d = this.dpr;
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     const P = (id) => [this.px(id), this.py(id)];
@@ -262,6 +289,15 @@ export class TreeView {
           label(id, old === undefined || old === null ? `→ ${fmt(nv)}` : `${fmt(old)} → ${fmt(nv)}`, '#b71c1c', 16);
         });
       }
+    }
+    // fold counts where a fold slot is wide enough to read
+    if (L && L.folds.length && this.kx >= 18 * d) {
+      ctx.font = `${9 * d}px "DejaVu Sans", sans-serif`; ctx.fillStyle = '#6b625a'; ctx.textAlign = 'center';
+      for (const id of L.folds.slice(0, 300)) {
+        const x = this.tx + s.foldX[id] * this.kx, y = this.ty + (s.depth[id] + 1) * this.ky + 12 * d;
+        if (x > -20 && x < this.canvas.width + 20 && y > 0 && y < this.canvas.height + 10) ctx.fillText(`+${s.fold[id]}`, x, y);
+      }
+      ctx.textAlign = 'left';
     }
     ring(s.root, '#111', 4, 2);
     if (this.selected !== NONE) {

@@ -19,8 +19,11 @@ export function fmtCount(n) {
   return n >= 1e6 ? (n / 1e6).toFixed(2) + 'M' : n >= 1e4 ? (n / 1e3).toFixed(1) + 'k' : String(n);
 }
 export function download(name, text) {
+  downloadBlob(name, new Blob([text], { type: 'application/json' }));
+}
+export function downloadBlob(name, blob) {
   const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+  a.href = URL.createObjectURL(blob);
   a.download = name;
   document.body.appendChild(a);
   a.click();

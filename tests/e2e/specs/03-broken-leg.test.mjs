@@ -58,7 +58,8 @@ test('a broken leg is never a support leg in the gait chart', async () => {
 });
 
 test('an impossible leg set shows the server message', async () => {
-  const app = await openApp('map=flat&method=free-gait');
+  // the refused run's 422 is logged by the browser as a failed request: that one is expected
+  const app = await openApp('map=flat&method=free-gait', { allowErrors: [/422/] });
   try {
     const { page, errors } = app;
     for (const k of [1, 2, 3, 4]) await page.getByTestId(`leg-toggle-${k}`).click();

@@ -1,7 +1,7 @@
 // Compare: two methods on one map, metrics side by side, the same numbers as the API.
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, closeBrowser, waitState, api } from '../lib/harness.mjs';
+import { openApp, closeBrowser, waitState, api, poll } from '../lib/harness.mjs';
 
 after(closeBrowser);
 
@@ -20,8 +20,11 @@ test('compare tripod and the free gait on flat', async () => {
     assert.equal(await page.locator('table.compare tr[data-method]').count(), 2);
     for (const c of s.compare) {
       const direct = await api('POST', '/api/runs', { map: 'flat', method: c.method, seed: 1 });
-      let r;
-      do { r = await api('GET', `/api/runs/${direct.body.id}`); } while (r.body.status === 'running');
+      // bounded: at most 60 s for a gait on flat
+      const r = await poll(async () => {
+        const q = await api('GET', `/api/runs/${direct.body.id}`);
+        return q.body.status === 'running' ? null : q;
+      }, `run ${direct.body.id} to end`, { tries: 300, ms: 200 });
       assert.equal(c.steps, r.body.result.steps, `${c.method} steps`);
       assert.equal(c.advance, r.body.result.advance, `${c.method} advance`);
       const cell = await page.textContent(`table.compare tr[data-method="${c.method}"] td[data-col=steps]`);

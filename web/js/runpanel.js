@@ -1,0 +1,235 @@
+// The run panel: Run / Step / Pause / Cancel, the run box (status, progress, metrics), the
+// exports of a finished run (plan JSON, server-rendered pictures), and what the run's
+// events do to the rest of the page (ghost rollouts, live states, the finished plan).
+import { api } from './api.js';
+import { $, $$, toast, fmt, fmtCount, download, downloadBlob } from './ui.js';
+import { validateMap } from './mapmodel.js';
+import { NONE } from './tree.js';
+import { gaitFromStates } from './gaitchart.js';
+import { summary } from './compare.js';
+
+export function installRunPanel(ctx) {
+  const { app, view, run, player, methods, gait } = ctx;
+
+  function seedValue() {
+    const v = Number($('#seed').value);
+    return Number.isInteger(v) && v >= 0 ? v : 1;
+  }
+  // The POST /api/runs body for a method with the page's map, seed, parameters and legs.
+  function runBody(method, mode) {
+    const body = { map: app.doc.source && !app.doc.dirty ? app.doc.source : structuredClone(app.doc.map), method, seed: seedValue(), mode };
+    const params = methods.requestParams(method);
+    if (Object.keys(params).length) body.params = params;
+    if (app.broken.size) body.broken_legs = [...app.broken].sort((a, b) => a - b);
+    return body;
+  }
+  function preflight() {
+    const seedText = $('#seed').value;
+    if (!/^\d+$/.test(seedText)) { toast('Seed: a whole number >= 0.', 'error'); return false; }
+    const p = methods.problem();
+    if (p) { toast(p, 'error'); return false; }
+    if (!(app.doc.source && !app.doc.dirty)) {
+      const problem = validateMap(app.doc.map);
+      if (problem) { toast(`The map is not valid: ${problem}`, 'error'); return false; }
+    }
+    return true;
+  }
+
+  async function startRun(mode) {
+    if (!preflight()) return false;
+    app.ghosts = [];
+    app.selectedNode = NONE;
+    app.followLive = app.pendingStep === undefined;
+    player.clear();
+    ctx.search.clearNode();
+    const body = runBody(methods.method, mode);
+    run.brokenAtStart = body.broken_legs || [];
+    const ok = await run.start(body);
+    updateRunUi();
+    ctx.url.save();
+    return ok;
+  }
+  async function onRun() {
+    if (run.busy) return;
+    if (run.active && run.run.mode === 'step' && run.run.status === 'paused') { await run.pauseOrResume(); return; }
+    if (run.active) return;
+    await startRun('run');
+  }
+  async function onStep(n) {
+    if (run.busy) return;
+    if (!run.active || run.run.mode !== 'step') {
+      if (run.active) return;
+      // an ended run cannot advance: say so, and start a new step-mode run from the start
+      if (run.run && !run.active) {
+        const how = run.run.result ? run.run.result.status : run.run.status;
+        toast(`The last run has ended (${how}): Step starts a new step-mode run from the start.`, 'info', 5000);
+      }
+      if (!(await startRun('step'))) return;
+    }
+    await run.step(n);
+  }
+
+  function clearRunView() {
+    run.reset();
+    app.ghosts = [];
+    app.selectedNode = NONE;
+    player.clear();
+    ctx.search.clearNode();
+    updateRunUi();
+  }
+
+  function showError(e) {
+    const msg = e && e.message ? e.message : String(e);
+    toast(msg, 'error');
+    if (e && e.status === 422 && /leg/i.test(msg)) ctx.legs.message(msg, 'error');
+    if (run.uiStatus === 'error') $('#metrics').textContent = `error: ${msg}`;
+  }
+
+  function addGhost(ev, first) {
+    if (first) app.ghosts = app.ghosts.slice(-12);
+    app.ghosts.push({ points: ev.points || [], advance: ev.advance, node: ev.node });
+    if (app.ghosts.length > 40) app.ghosts.shift();
+    view.invalidate();
+  }
+
+  function onLiveStates(states) {
+    if (run.plan) return;
+    const list = states.filter(Boolean);
+    player.states = list;
+    if (app.followLive) player.t = Math.max(0, list.length - 1);
+    ctx.playback.onFrame();
+  }
+
+  function onFinished(r) {
+    const plan = r.plan;
+    if (plan && plan.states) {
+      gait.set(gaitFromStates(plan.states, new Set(plan.broken_legs || run.brokenAtStart || [])));
+      player.load(plan.states);
+      const pending = app.pendingStep;
+      app.pendingStep = undefined;
+      if (pending !== undefined) player.seek(pending);
+      else if (app.followLive) player.seek(player.n);
+    }
+    updateRunUi();
+    ctx.legs.update();
+    ctx.url.save();
+    view.invalidate();
+  }
+
+  // Shows a run that already exists on the server (a compared plan) in the main view.
+  async function openRun(id, method) {
+    if (run.active) { toast('Cancel the current run before opening another.', 'error'); return; }
+    app.ghosts = [];
+    app.selectedNode = NONE;
+    app.followLive = true;
+    ctx.search.clearNode();
+    player.clear();
+    const ok = await run.open(id, method);
+    if (ok) {
+      methods.method = method;
+      updateRunUi();
+      ctx.url.save();
+    }
+  }
+
+  function updateRunUi() {
+    const st = run.uiStatus;
+    const el = $('#status');
+    el.textContent = st;
+    el.dataset.state = st;
+    const active = run.active;
+    const r = run.run;
+    const stepMode = r && r.mode === 'step';
+    $('#run').disabled = run.busy || (active && !(stepMode && r.status === 'paused'));
+    for (const id of ['#step-1', '#step-10', '#step-100']) $(id).disabled = run.busy || (active && !stepMode) || (active && r.status === 'running');
+    const pause = $('#pause');
+    pause.disabled = !active || run.busy;
+    pause.textContent = active && r.status === 'paused' ? 'Resume' : 'Pause';
+    pause.title = active && r.status === 'paused' ? (stepMode ? 'Resume: run the stepped search to the end (P)' : 'Resume the search (P)') : 'Pause the running search (P)';
+    $('#cancel').disabled = !active;
+    $('#method-select').disabled = active;
+    $('#seed').disabled = active;
+    for (const b of $$('#legs button')) b.disabled = active;
+    // progress
+    const p = r && r.progress;
+    const m = app.doc.map;
+    const goalDist = Math.hypot(m.goal.x - m.start.x, m.goal.y - m.start.y) || 1;
+    $('#progress-bar').style.width = `${p ? Math.min(100, (100 * (p.advance || 0)) / goalDist) : 0}%`;
+    $('#progress-text').textContent = p
+      ? `iteration ${p.iterations} · ${fmtCount(p.nodes)} nodes · ${p.steps} steps · advance ${fmt(p.advance, 2)} m · frontier ${fmt(p.frontier, 2)} m · ${fmt(p.elapsed_s, 1)} s`
+      : r ? `${r.method}: starting…` : 'no run';
+    $('#run-id').textContent = r ? `${r.id} · ${r.method} · ${r.mode} mode` : '';
+    // metrics
+    const res = (run.plan && run.plan.result) || (r && r.result);
+    const metrics = $('#metrics');
+    if (res) {
+      metrics.innerHTML = '';
+      const head = document.createElement('span');
+      head.className = res.status;
+      head.textContent = `${r ? r.method : ''} ${res.status}${res.reached_goal ? ' (goal reached)' : ''}`;
+      metrics.appendChild(head);
+      metrics.appendChild(document.createTextNode(`\n${summary(res)}\n${res.reason || ''}`));
+    } else if (st === 'error' && run.error) {
+      metrics.textContent = `error: ${run.error.message}`;
+    } else {
+      metrics.textContent = '';
+    }
+    // exports: only an ended run with a plan
+    const canExport = !!(run.plan && r && !active);
+    $('#export-plan').disabled = !canExport;
+    $('#export-image').disabled = !canExport;
+    const treeOpt = $('#export-view option[value=tree]');
+    if (treeOpt) treeOpt.disabled = !(r && methods.isSearch(r.method));
+    if (treeOpt && treeOpt.disabled && $('#export-view').value === 'tree') $('#export-view').value = 'top';
+    for (const b of $$('#shape-list button, #tools-panel > .row button')) if (b.id !== 'undo' && b.id !== 'redo') b.disabled = active;
+    $('#map-select').disabled = active;
+    $('#random-go').disabled = active;
+    $('#import-map').disabled = active;
+    if (active) { $('#undo').disabled = true; $('#redo').disabled = true; }
+    else { $('#undo').disabled = !app.doc.undoStack.length; $('#redo').disabled = !app.doc.redoStack.length; }
+    ctx.search.update();
+    ctx.playback.update();
+  }
+
+  // ---- exports ----------------------------------------------------------------------------
+  function exportName(ext) {
+    const r = run.run;
+    const map = app.doc.source || 'map';
+    return `hexplan-${map}-${r.method}-seed${r.seed ?? seedValue()}.${ext}`;
+  }
+  function exportPlan() {
+    if (!run.plan) return;
+    download(exportName('json'), JSON.stringify(run.plan, null, 1));
+  }
+  async function exportImage() {
+    const r = run.run;
+    if (!r || !run.plan) return;
+    const v = $('#export-view').value;
+    const q = new URLSearchParams({ view: v });
+    if (v !== 'gait' && v !== 'tree' && player.n) q.set('step', String(player.step));
+    const btn = $('#export-image');
+    btn.disabled = true;
+    try {
+      const blob = await api.image(r.id, q.toString());
+      downloadBlob(exportName(`${v}.png`).replace('.png', player.n && q.has('step') ? `-step${player.step}.png` : '.png'), blob);
+      toast(`Downloaded the ${v} picture${q.has('step') ? ` at step ${player.step}` : ''}.`, 'ok', 2500);
+    } catch (e) {
+      showError(e);
+    } finally {
+      updateRunUi();
+    }
+  }
+
+  function bind() {
+    $('#run').addEventListener('click', onRun);
+    $('#step-1').addEventListener('click', () => onStep(1));
+    $('#step-10').addEventListener('click', () => onStep(10));
+    $('#step-100').addEventListener('click', () => onStep(100));
+    $('#pause').addEventListener('click', () => run.pauseOrResume());
+    $('#cancel').addEventListener('click', () => run.cancel());
+    $('#export-plan').addEventListener('click', exportPlan);
+    $('#export-image').addEventListener('click', exportImage);
+  }
+
+  return { runBody, seedValue, startRun, onRun, onStep, clearRunView, showError, addGhost, onLiveStates, onFinished, openRun, update: updateRunUi, bind };
+}

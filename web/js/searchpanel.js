@@ -1,0 +1,206 @@
+// The search panel: tree statistics, the phase bar, the caption, the UCB teaching panel (one
+// stepped iteration's numbers: the selection table, J's four terms or the pass rule) and
+// the node inspector (GET /api/runs/{id}/nodes/{n}, drawn on the map).
+import { api } from './api.js';
+import { $, $$, fmt, fmtCount } from './ui.js';
+import { NONE } from './tree.js';
+
+const f3 = (v) => (Number.isFinite(v) ? v.toFixed(3) : '∞');
+const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c]));
+// Rows of one selection table shown at most; the chosen child is always among them.
+const MAX_ROWS = 12;
+
+export function installSearchPanel(ctx) {
+  const { app, view, run, treeView, methods } = ctx;
+  let teachLevel = -1; // which level of the selected path the table shows (-1: the last)
+  let nodeRequest = 0;
+
+  function update() {
+    const r = run.run;
+    if (!r || r.mode !== 'step') $('#caption').innerHTML = defaultCaption();
+    treeView.emptyText = r && !methods.isSearch(r.method) ? `${r.method} is a gait: it does not search, so there is no tree.` : '';
+    updateTreeStats();
+  }
+
+  function updateTreeStats() {
+    const t = run.tree;
+    const lay = treeView.lay;
+    const r = run.run;
+    $('#tree-stats').textContent = t.count
+      ? `${fmtCount(t.count)} nodes · root ${t.root}${lay ? ` · ${fmtCount(lay.nodes)} shown` : ''}${lay && lay.collapsed ? ` · ${fmtCount(lay.collapsed)} folded` : ''}${r ? ` · iteration ${r.progress ? r.progress.iterations : run.iterations}` : ''}`
+      : '';
+    $('#value-range').textContent = Number.isFinite(t.vmin) ? `value ${t.vmin.toFixed(2)} … ${t.vmax.toFixed(2)}` : 'value';
+    $('#phase-next').disabled = !run.phasesPending;
+  }
+
+  function setPhase(p) {
+    const labels = (run.method || methods.method).startsWith('fast')
+      ? { select: 'backtrack', expand: 'expand all', rollout: 'rollouts', backup: 'master branch' }
+      : { select: 'select', expand: 'expand', rollout: 'rollout', backup: 'backup' };
+    const order = ['select', 'expand', 'rollout', 'backup'];
+    const idx = p ? order.indexOf(p) : -1;
+    for (const el of $$('#phase-bar .phase')) {
+      const k = order.indexOf(el.dataset.phase);
+      el.textContent = labels[el.dataset.phase];
+      el.classList.toggle('current', k === idx);
+      el.classList.toggle('done', idx >= 0 && k < idx);
+    }
+    if (p === 'select') teachLevel = -1;
+    updateTreeStats();
+  }
+
+  function defaultCaption() {
+    const r = run.run;
+    if (r && r.mode === 'run' && run.active) return 'Planning to the end: the tree grows live from the event stream. The phases of each iteration (select, expand, rollout, backup) are streamed only in step mode: use <b>Step</b> to follow them.';
+    if (r && !run.active && run.plan) return `Finished: ${run.plan.states.length - 1} steps committed. Click a node to see its numbers and position on the map; scrub the timeline or press <b>Space</b> to replay the plan.`;
+    return methods.isSearch()
+      ? 'Press <b>Step 1</b> to run one iteration of the search phase by phase; the caption explains each phase.'
+      : 'This method is a gait, not a search: each step is one transition. Pick an MCTS method to see a tree.';
+  }
+
+  function setCaption(html) {
+    const c = $('#caption');
+    c.innerHTML = html || defaultCaption();
+    c.scrollTop = c.scrollHeight;
+  }
+
+  // ---- the teaching panel -----------------------------------------------------------------
+  function renderTeach() {
+    const box = $('#teach');
+    const t = run.teach;
+    if (!t || (!t.select && !t.backup && !t.rollout)) { box.hidden = true; box.innerHTML = ''; return; }
+    box.hidden = false;
+    const parts = [];
+    const method = run.method || '';
+    if (t.select) parts.push(selectTable(t.select, method));
+    if (method === 'sliding-mcts' && t.backup && t.backup.terms) parts.push(jTerms(t));
+    if (method === 'mcts' && (t.rollout || t.backup)) parts.push(passRule(t));
+    box.innerHTML = parts.join('');
+    for (const b of box.querySelectorAll('[data-level]')) {
+      b.addEventListener('click', () => { teachLevel = Number(b.dataset.level); renderTeach(); });
+    }
+    for (const tr of box.querySelectorAll('tr[data-node]')) {
+      tr.addEventListener('click', () => selectNode(Number(tr.dataset.node)));
+    }
+  }
+
+  function selectTable(sel, method) {
+    const levels = sel.levels;
+    if (!levels.length) {
+      return `<div class="teach-h">Select: the search root, node ${sel.path[0] ?? '?'}, is not fully expanded, so no UCB choice is made; it is expanded next.</div>`;
+    }
+    const k = teachLevel >= 0 && teachLevel < levels.length ? teachLevel : levels.length - 1;
+    const L = levels[k];
+    const meanName = method === 'mcts' ? 'X = passes / n' : 'value (max J)';
+    const chips = levels.length > 1
+      ? `<div class="teach-levels">level ${levels.map((l, i) => `<button class="small${i === k ? ' active' : ''}" data-level="${i}" title="the choice made at node ${l.parent}">${i}: ${l.parent}→${l.chosen}</button>`).join('')}</div>`
+      : '';
+    const rows = L.rows.slice();
+    rows.sort((a, b) => (a.skipped - b.skipped) || (b.ucb - a.ucb));
+    let shown = rows.slice(0, MAX_ROWS);
+    if (!shown.some((r) => r.chosen)) shown = shown.slice(0, MAX_ROWS - 1).concat(rows.filter((r) => r.chosen));
+    const more = rows.length - shown.length;
+    const body = shown.map((r) => r.skipped
+      ? `<tr class="skipped" data-node="${r.id}"><td>${r.id}</td><td>${r.visits}</td><td>${f3(r.mean)}</td><td colspan="2">exhausted: skipped</td></tr>`
+      : `<tr class="${r.chosen ? 'chosen' : ''}" data-node="${r.id}"><td>${r.chosen ? '▶ ' : ''}${r.id}</td><td>${r.visits}</td><td>${r.visits ? f3(r.mean) : '—'}</td><td>${f3(r.explore)}</td><td>${f3(r.ucb)}</td></tr>`).join('');
+    return `<div class="teach-h">Select at node <b>${L.parent}</b> (depth ${k}): N = ${L.parentVisits} visits, C = ${fmt(L.c, 3)}. `
+      + `UCB = ${meanName === 'value (max J)' ? 'value' : 'X'} + C·√(2 ln N / n); the largest wins${L.skipped ? `, ${L.skipped} exhausted child${L.skipped === 1 ? ' is' : 'ren are'} skipped` : ''}.</div>`
+      + chips
+      + `<table class="teach-table"><tr><th>child</th><th>n</th><th>${meanName}</th><th>C·√(2 ln N/n)</th><th>UCB</th></tr>${body}</table>`
+      + (more > 0 ? `<div class="teach-more">… ${more} more children</div>` : '');
+  }
+
+  function jTerms(t) {
+    const b = t.backup;
+    const names = [['w_sim_step', 'J_SimStepL', 'rollout advance per step'], ['w_step_exp', 'J_StepExp', 'mean step length on the path'],
+      ['w_margin_exp', 'J_marginExp', 'mean stability margin on the path'], ['w_dis_to_par', 'J_disToPar', 'the step from its parent']];
+    const rows = names.map(([w, n, what], i) => {
+      const wv = run.paramValue(w);
+      return `<tr><td title="${what}">${n}</td><td>${f3(b.terms[i])}</td><td>${fmt(wv, 2)}</td><td>${f3(wv * b.terms[i])}</td></tr>`;
+    }).join('');
+    return `<div class="teach-h">Score of the new node <b>${b.node}</b>: J = Σ w·term = <b>${f3(b.score)}</b>; the backup keeps the maximum up to the root.</div>`
+      + `<table class="teach-table"><tr><th>term</th><th>value</th><th>weight</th><th>w·term</th></tr>${rows}</table>`;
+  }
+
+  function passRule(t) {
+    const sh = run.paramValue('sh');
+    const root = run.tree.root;
+    const rootAdv = run.tree.has(root) ? run.tree.advance[root] : NaN;
+    const target = rootAdv + sh;
+    const lines = [`<b>Pass rule:</b> a rollout passes when it gets SH = ${fmt(sh, 2)} m ahead of the search root (node ${root} at ${fmt(rootAdv, 2)} m), i.e. to ${fmt(target, 2)} m, or reaches the goal.`];
+    if (t.rollout) {
+      const verdict = t.backup ? (t.backup.score >= 0.5 ? '<span class="pass">pass (1)</span>' : '<span class="fail">no pass (0)</span>') : '…';
+      lines.push(`This rollout from node ${t.rollout.node} took ${t.rollout.steps} step${t.rollout.steps === 1 ? '' : 's'} and reached ${fmt(t.rollout.advance, 2)} m: ${verdict}.`);
+    } else if (t.backup) {
+      lines.push(t.backup.score >= 0.5
+        ? `The new node ${t.backup.node} itself lies SH ahead (or at the goal): <span class="pass">pass (1)</span> without a rollout.`
+        : `Node ${t.backup.node} is a dead end or stuck: no rollout, <span class="fail">no pass (0)</span>.`);
+    }
+    return `<div class="teach-h">${lines.join('<br>')}</div>`;
+  }
+
+  // ---- the node inspector -----------------------------------------------------------------
+  function clearNode() {
+    app.nodeState = null;
+    $('#node-info').textContent = '';
+  }
+
+  function selectNode(id) {
+    app.selectedNode = id;
+    treeView.selected = id;
+    treeView.layKey = ''; // the clicked node is never folded away
+    app.nodeState = null;
+    const n = run.tree.node(id);
+    if (!n) { $('#node-info').textContent = ''; view.invalidate(); treeView.invalidate(); return; }
+    const t = run.tree;
+    $('#node-info').textContent =
+      `node ${n.id}   parent ${n.parent ?? '—'}   depth ${n.depth}   children ${n.children}\n` +
+      `visits ${n.visits}   value ${fmt(n.value, 4)}\n` +
+      `step ${fmt(n.step, 3)} m   advance ${fmt(n.advance, 3)} m   body (${fmt(n.x, 3)}, ${fmt(n.y, 3)})\n` +
+      `support ${n.support}` +
+      (id === t.root ? '\nthis is the current search root' : '') +
+      (t.masterBranch.includes(id) ? '\non the master branch' : '');
+    view.invalidate();
+    treeView.invalidate();
+    // the server's full state of the node: feet, contact, faults and why, margin
+    const r = run.run;
+    if (!r) return;
+    const req = ++nodeRequest;
+    api.node(r.id, id).then((s) => {
+      if (req !== nodeRequest || app.selectedNode !== id) return;
+      app.nodeState = s;
+      $('#node-info').textContent = describeNode(s, t);
+      view.invalidate();
+    }).catch((e) => {
+      if (req !== nodeRequest) return;
+      // a released tree or a finished gait: the numbers above stay, with the reason
+      $('#node-info').textContent += `\n(full state not available: ${e.message})`;
+    });
+  }
+
+  function describeNode(s, t) {
+    const legs = s.contact.map((c, i) => {
+      const sup = s.support ? (s.support[i] ? 'support' : 'swing') : 'start';
+      const where = `(${fmt(s.feet[i][0], 2)}, ${fmt(s.feet[i][1], 2)})`;
+      return `  L${i + 1} ${c ? 'down' : 'up  '} ${s.support ? sup.padEnd(7) : '       '} ${where}${s.fault[i] ? `  fault: ${s.fault_reason[i]}` : ''}`;
+    }).join('\n');
+    return `node ${s.id}   parent ${s.parent ?? '—'}   depth ${s.depth}   children ${s.children.length}${s.children.length ? ` (${s.children.slice(0, 8).join(', ')}${s.children.length > 8 ? ', …' : ''})` : ''}\n` +
+      `visits ${s.visits}   value ${fmt(s.value, 4)}\n` +
+      `body (${fmt(s.body[0], 3)}, ${fmt(s.body[1], 3)}) m   step ${fmt(s.step, 3)} m   advance ${fmt(s.advance, 3)} m\n` +
+      `support state ${s.support_state ?? '— (start)'}   stability margin ${fmt(s.margin, 3)} m\n` +
+      `legs (contact, role in the transition, foot):\n${legs}` +
+      (s.search_root ? '\nthis is the current search root' : '') +
+      (s.on_plan ? '\non the committed path' : '') +
+      (t.masterBranch.includes(s.id) ? '\non the master branch' : '');
+  }
+
+  function bind() {
+    $('#phase-next').addEventListener('click', () => run.nextPhase());
+    $('#tree-scope').addEventListener('change', (e) => treeView.setScope(e.target.value));
+    $('#tree-fit').addEventListener('click', () => treeView.fit());
+    treeView.onSelect = (id) => selectNode(id);
+    treeView.onDrawn = () => updateTreeStats();
+  }
+
+  return { update, updateTreeStats, setPhase, setCaption, defaultCaption, renderTeach, selectNode, clearNode, bind, esc };
+}
