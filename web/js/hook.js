@@ -14,6 +14,7 @@ export function installHook(app, parts) {
       status: run.uiStatus,
       run: r ? { id: r.id, mode: r.mode, method: r.method, status: r.status, progress: r.progress ? { ...r.progress } : null, result: r.result ? { ...r.result } : null } : null,
       iterations: run.iterations,
+      searchResets: run.searchResets || 0,
       tree: { nodes: t.count, root: t.root, shown: treeView.lay ? treeView.lay.nodes : 0, folded: treeView.lay ? treeView.lay.collapsed : 0, masterBranch: t.masterBranch.length, selected: treeView.selected, autoFit: treeView.autoFit, top: treeView.lay ? treeView.lay.top : -1 },
       teach: run.teach ? structuredClone(run.teach) : null,
       nodeState: app.nodeState ? structuredClone(app.nodeState) : null,

@@ -55,6 +55,7 @@ export class RunController {
     this.captions = [];
     this.teach = null;
     this.commitRun = null;
+    this.searchResets = 0;  // standard MCTS: fresh searches begun after a commit
     this.plan = null;
     this.error = null;
     this.run = null;
@@ -331,6 +332,7 @@ export class RunController {
         this.captions.push(`<b>Slide.</b> The decision's ${this.params.n_samp ?? 500} samples are done: the sliding root moves from node ${ev.old_root} to its best child, node ${ev.root}, keeping that subtree.`);
         break;
       case 'search_reset':
+        this.searchResets++;
         t.reset();
         t.root = ev.root;
         t.version++; t.structVersion++;
@@ -400,12 +402,19 @@ export class RunController {
     this.rolloutGroup = [];
   }
 
-  async fetchPlan() {
+  // After the stream's `finished`, the summary may still say running for a moment (the
+  // server logs the event before it stores the plan): ask again, at most 40 times 100 ms
+  // apart, before taking the summary as it is.
+  async fetchPlan(tries = 40) {
     if (!this.run) return;
     const id = this.run.id;
     try {
       const r = await api.run(id);
       if (!this.run || this.run.id !== id) return;
+      if ((r.status === 'running' || r.status === 'paused') && !r.plan && tries > 0 && ['finished', 'cancelled', 'error'].includes(this.run.status)) {
+        setTimeout(() => this.fetchPlan(tries - 1), 100);
+        return;
+      }
       this.finish(r);
     } catch (e) {
       this.hooks.error(e);
