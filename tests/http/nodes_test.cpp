@@ -1,0 +1,73 @@
+// GET /api/runs/{id}/nodes/{n}: a tree node's full state, with answers that follow from the
+// rules: the root of a fresh Sliding-MCTS is the start (body at the map's start, no parent,
+// depth 0, no support state yet), a broken leg is up with the reason "broken", one
+// iteration expands exactly one child under the root (ids are arena indices: node 1).
+#include "http_test_util.h"
+
+namespace hexplan::test {
+
+TEST(HttpNodes, RootAndFirstChildOfASteppedSlidingMcts) {
+  TestServer server;
+  const std::string id = create_run(server.port(), {{"map", "flat"}, {"method", "sliding-mcts"}, {"seed", 1},
+                                                    {"mode", "step"}, {"broken_legs", {5}}});
+  Reply r = get(server.port(), "/api/runs/" + id + "/nodes/0");
+  ASSERT_EQ(r.status, 200) << r.body;
+  json n = r.json_body;
+  EXPECT_EQ(n["id"], 0);
+  EXPECT_TRUE(n["parent"].is_null());
+  EXPECT_EQ(n["depth"], 0);
+  EXPECT_TRUE(n["support_state"].is_null());
+  EXPECT_EQ(n["children"], json::array());
+  EXPECT_EQ(n["search_root"], true);
+  // flat's start is (0, 0) with yaw 0
+  EXPECT_DOUBLE_EQ(n["body"][0].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(n["body"][1].get<double>(), 0.0);
+  ASSERT_EQ(n["feet"].size(), 6u);
+  ASSERT_EQ(n["contact"].size(), 6u);
+  // L5 (index 4) is broken: up, faulty, and says why; flat has footholds for the others
+  for (int i = 0; i < 6; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(n["contact"][i], i != 4);
+    EXPECT_EQ(n["fault"][i], i == 4);
+    if (i == 4) EXPECT_EQ(n["fault_reason"][i], "broken");
+    else EXPECT_TRUE(n["fault_reason"][i].is_null());
+  }
+  // one iteration: one new child of the root, node 1
+  ASSERT_EQ(post(server.port(), "/api/runs/" + id + "/step", {{"iterations", 1}}).status, 200);
+  n = get(server.port(), "/api/runs/" + id + "/nodes/0").json_body;
+  EXPECT_EQ(n["children"], json({1}));
+  EXPECT_EQ(n["visits"], 1);
+  r = get(server.port(), "/api/runs/" + id + "/nodes/1");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(r.json_body["parent"], 0);
+  EXPECT_EQ(r.json_body["depth"], 1);
+  EXPECT_EQ(r.json_body["visits"], 1);
+  EXPECT_TRUE(r.json_body["support_state"].is_string());
+  EXPECT_EQ(r.json_body["support_state"].get<std::string>().size(), 6u);
+  // its support state never puts the broken leg on the ground
+  EXPECT_EQ(r.json_body["support_state"].get<std::string>()[4], '0');
+  EXPECT_EQ(r.json_body["contact"][4], false);
+  del(server.port(), "/api/runs/" + id);
+}
+
+TEST(HttpNodes, BadNodesAndGaitsAreClearErrors) {
+  TestServer server;
+  const std::string id = create_run(server.port(), {{"map", "flat"}, {"method", "sliding-mcts"}, {"mode", "step"}});
+  Reply r = get(server.port(), "/api/runs/" + id + "/nodes/2");  // the tree holds node 0 only
+  EXPECT_EQ(r.status, 404) << r.body;
+  EXPECT_NE(r.body.find("no node 2"), std::string::npos) << r.body;
+  r = get(server.port(), "/api/runs/" + id + "/nodes/abc");
+  EXPECT_EQ(r.status, 400) << r.body;
+  r = get(server.port(), "/api/runs/" + id + "/nodes/-1");
+  EXPECT_EQ(r.status, 400) << r.body;
+  r = get(server.port(), "/api/runs/nosuchrun/nodes/0");
+  EXPECT_EQ(r.status, 404) << r.body;
+  del(server.port(), "/api/runs/" + id);
+  const std::string gait = create_run(server.port(), {{"map", "flat"}, {"method", "tripod"}, {"mode", "step"}});
+  r = get(server.port(), "/api/runs/" + gait + "/nodes/0");
+  EXPECT_EQ(r.status, 409) << r.body;
+  EXPECT_NE(r.body.find("gait"), std::string::npos) << r.body;
+  del(server.port(), "/api/runs/" + gait);
+}
+
+}  // namespace hexplan::test
