@@ -35,6 +35,12 @@ test('Sliding-MCTS stepped: the UCB table, J terms, and a clicked node drawn fro
       assert.ok(considered.every((r) => r.ucb <= chosen.ucb + 1e-12), 'the chosen child has the largest UCB');
       assert.ok(Math.abs(chosen.ucb - L.ucb) < 1e-9, 'the server chose the same number');
     }
+    // the caption names the same runner-up as the table: the best child UCB compared (never
+    // one it skipped as exhausted)
+    const L0 = sel.levels[0];
+    const others = L0.rows.filter((r) => !r.chosen && !r.skipped).sort((a, b) => b.ucb - a.ucb);
+    const caption = await page.textContent('#caption');
+    if (others.length) assert.match(caption, new RegExp(`at depth 0 UCB picked node ${L0.chosen} with [0-9.]+ by -?[0-9.]+ over node ${others[0].id} \\(`));
     // the table is on screen: a marked row per level shown, and the skipped ones say so
     assert.equal(await page.locator('#teach tr.chosen').count(), 1);
     assert.equal(await page.locator('#teach tr.skipped').count(), sel.levels[sel.levels.length - 1].rows.filter((r) => r.skipped).length);
