@@ -136,6 +136,21 @@ void close_after_response(httplib::Response& res) {
   res.set_header("Connection", "close");
 }
 
+namespace {
+
+// httplib compresses JSON with brotli whenever the client accepts it (every browser does),
+// at its fixed top quality: 17 s for the 4 MB of a 100,000-point random field, against
+// 0.6 s with gzip. So a request that accepts gzip is answered with gzip, and one that
+// accepts only brotli without compression.
+void gzip_not_brotli(httplib::Request& req) {
+  auto it = req.headers.find("Accept-Encoding");
+  if (it == req.headers.end()) return;
+  if (it->second.find("gzip") != std::string::npos) it->second = "gzip";
+  else if (it->second.find("br") != std::string::npos) req.headers.erase(it);
+}
+
+}  // namespace
+
 bool HardenedServer::process_and_close_socket(socket_t sock) {
   Connection conn;
   conn.fd = sock;
@@ -160,6 +175,7 @@ bool HardenedServer::process_and_close_socket(socket_t sock) {
       // filter allows them; the pre-routing guard answers the others 416, whole.
       const bool ok = process_request(strm, count == 1 || stopping_, connection_closed, [this](httplib::Request& req) {
         if (!req.ranges.empty() && !(range_filter_ && req.ranges.size() == 1 && range_filter_(req))) req.ranges.clear();
+        gzip_not_brotli(req);
       });
       if (!ok || connection_closed || conn.close_after) break;
     }

@@ -71,3 +71,25 @@ TEST(HttpNodes, BadNodesAndGaitsAreClearErrors) {
 }
 
 }  // namespace hexplan::test
+
+namespace hexplan::test {
+
+// A browser accepts "gzip, deflate, br": the answer is gzip (brotli at httplib's quality
+// takes seconds for a large random field); a client that accepts only brotli gets the
+// body uncompressed.
+TEST(HttpEncoding, GzipRatherThanBrotli) {
+  TestServer server;
+  const auto ask = [&](const std::string& accept) {
+    return raw_request(server.port(), "GET /api/methods HTTP/1.1\r\nHost: 127.0.0.1\r\nAccept-Encoding: " + accept +
+                                          "\r\nConnection: close\r\n\r\n").bytes;
+  };
+  std::string r = ask("gzip, deflate, br");
+  EXPECT_NE(r.find("HTTP/1.1 200"), std::string::npos) << r.substr(0, 200);
+  EXPECT_NE(r.find("Content-Encoding: gzip"), std::string::npos) << r.substr(0, 300);
+  r = ask("br");
+  EXPECT_NE(r.find("HTTP/1.1 200"), std::string::npos) << r.substr(0, 200);
+  EXPECT_EQ(r.find("Content-Encoding"), std::string::npos) << r.substr(0, 300);
+  EXPECT_NE(r.find("sliding-mcts"), std::string::npos);
+}
+
+}  // namespace hexplan::test
