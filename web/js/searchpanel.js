@@ -142,6 +142,7 @@ export function installSearchPanel(ctx) {
   // ---- the node inspector -----------------------------------------------------------------
   function clearNode() {
     app.nodeState = null;
+    treeView.selected = NONE;
     $('#node-info').textContent = '';
   }
 

@@ -71,12 +71,15 @@ export class TreeView {
   ensureLayout() {
     const key = this.store.structVersion + ':' + this.scope + ':' + this.topNode();
     if (key !== this.layKey || !this.lay) {
-      // While a big tree streams in, lay it out at most every 120 ms (the nodes added in
-      // between appear with the next layout); pan, zoom and value changes redraw at once.
+      // While a big tree streams in, lay it out at most every 120 ms, or every six layout
+      // times when a layout takes longer (so layouts take at most a sixth of the main
+      // thread); the nodes added in between appear with the next layout. Pan, zoom and
+      // value changes redraw at once.
       const now = performance.now();
       const sameTop = this.lay && this.lay.top === this.topNode() && this.layScope === this.scope;
-      if (sameTop && this.store.count > 20000 && now - (this.layAt || 0) < 120 && !this.forceLayout) {
-        if (!this.relayTimer) this.relayTimer = setTimeout(() => { this.relayTimer = null; this.invalidate(); }, 130);
+      const every = Math.max(120, 6 * (this.stats.layoutMs || 0));
+      if (sameTop && this.store.count > 20000 && now - (this.layAt || 0) < every && !this.forceLayout) {
+        if (!this.relayTimer) this.relayTimer = setTimeout(() => { this.relayTimer = null; this.invalidate(); }, every + 10 - (now - (this.layAt || 0)));
       } else {
         // Zoomed or panned by hand and the top moved (the sliding root slid, a new search
         // began): keep the zoom and put the new top where the old one was on screen, so the
