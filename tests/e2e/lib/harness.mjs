@@ -86,7 +86,7 @@ export async function assertReachable(page, selector) {
   const top = await page.evaluate(([sel, x, y]) => {
     const el = document.elementFromPoint(x, y);
     const target = document.querySelector(sel);
-    return !!el && (el === target || target.contains(el) || el.contains(target));
+    return !!el && (el === target || target.contains(el));
   }, [selector, box.x + box.width / 2, box.y + box.height / 2]);
   if (!top) throw new Error(`${selector} is covered by another element at its centre`);
 }

@@ -177,16 +177,18 @@ for (const [label, viewport] of Object.entries(VIEWPORTS)) {
   });
 
   test(`${label}: compare, then open one compared plan`, async () => {
+    // four quick methods: the most the server runs at once, and enough cards to crowd the table
+    const FOUR = ['tripod', 'wave', 'free-gait', 'fast-mcts-expert'];
     const app = await openApp('map=hole&method=tripod&seed=1', { viewport });
     try {
       const { page } = app;
       await click(page, '.tabs button[data-tab=compare]');
       for (const box of await page.locator('#compare-methods input').all()) {
         const v = await box.getAttribute('value');
-        if ((await box.isChecked()) !== ['tripod', 'free-gait'].includes(v)) await box.click();
+        if ((await box.isChecked()) !== FOUR.includes(v)) await box.click();
       }
       await click(page, '#compare-run');
-      let s = await waitState(page, (s) => s.compare.length === 2 && s.compare.every((c) => c.advance !== null), null, 60000);
+      let s = await waitState(page, (s) => s.compare.length === 4 && s.compare.every((c) => c.advance !== null), null, 60000);
       // the mini-maps draw the hole map's region and hole (not blank cards)
       const painted = await page.evaluate(() => [...document.querySelectorAll('.compare-card canvas')].map((c) => {
         const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
@@ -197,11 +199,13 @@ for (const [label, viewport] of Object.entries(VIEWPORTS)) {
         }
         return { green, red };
       }));
-      assert.equal(painted.length, 2);
+      assert.equal(painted.length, 4);
       for (const p of painted) assert.ok(p.green > 0 && p.red > 0, `region and hole drawn: ${JSON.stringify(p)}`);
+      // the table is on screen, its last column (nodes) too, not clipped or squeezed away
+      for (const m of FOUR) await assertReachable(page, `table.compare tr[data-method="${m}"] td[data-col=nodes]`);
       // "best" marks only runs that reached the goal
       const reached = Object.fromEntries(s.compare.map((c) => [c.method, c.reached]));
-      for (const m of ['tripod', 'free-gait']) {
+      for (const m of FOUR) {
         const best = await page.locator(`table.compare tr[data-method="${m}"] td.best`).count();
         if (!reached[m]) assert.equal(best, 0, `${m} did not reach the goal and is never best`);
       }
