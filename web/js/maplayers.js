@@ -6,6 +6,9 @@ import { drawRobot, drawGhostBody, linePath, LEG_COLOURS } from './robotdraw.js'
 import { fmt } from './ui.js';
 import { NONE } from './tree.js';
 
+// How long a stepped rollout takes to draw itself on the map (ms).
+export const GHOST_GROW_MS = 700;
+
 export function installMapLayers(view, app) {
   view.addLayer((ctx, v) => {
     // compare paths
@@ -41,20 +44,30 @@ export function installMapLayers(view, app) {
   view.addLayer((ctx, v) => {
     if (!app.layers.ghosts || !app.ghosts().length) return;
     const robot = app.robot();
+    let growing = false;
     app.ghosts().forEach((g, gi) => {
       const fresh = gi === app.ghosts().length - 1;
       const alpha = fresh ? 0.9 : 0.25;
+      // a stepped rollout is drawn as it happens: its states appear one by one over
+      // GHOST_GROW_MS (g.t0 set), the others at once
+      let pts = g.points;
+      if (g.t0 !== undefined) {
+        const k = Math.min(pts.length, 1 + Math.floor(((performance.now() - g.t0) / GHOST_GROW_MS) * pts.length));
+        if (k < pts.length) { pts = pts.slice(0, k); growing = true; }
+      }
+      g = { ...g, points: pts };
       linePath(ctx, v, g.points);
       ctx.strokeStyle = '#7b1fa2'; ctx.globalAlpha = alpha; ctx.lineWidth = fresh ? 2 : 1; ctx.setLineDash([4, 3]); ctx.stroke(); ctx.setLineDash([]);
       ctx.globalAlpha = 1;
-      if (fresh) {
+      if (fresh && g.points.length) {
         g.points.forEach((p, k) => { if (k) drawGhostBody(ctx, v, robot, p[0], p[1], 0, '#7b1fa2', 0.35); });
         const e = g.points[g.points.length - 1];
         const [x, y] = v.w2s(e[0], e[1]);
         ctx.fillStyle = '#7b1fa2'; ctx.font = '10px "DejaVu Sans", sans-serif';
-        ctx.fillText(`rollout end ${fmt(g.advance, 2)} m`, x + 6, y - 6);
+        if (!growing) ctx.fillText(`rollout end ${fmt(g.advance, 2)} m`, x + 6, y - 6);
       }
     });
+    if (growing) requestAnimationFrame(() => v.invalidate());
   });
   view.addLayer((ctx, v) => {
     // the clicked tree node: its body position, and its ancestors' positions

@@ -87,7 +87,9 @@ export function installRunPanel(ctx) {
 
   function addGhost(ev, first) {
     if (first) app.ghosts = app.ghosts.slice(-12);
-    app.ghosts.push({ points: ev.points || [], advance: ev.advance, node: ev.node });
+    // one rollout of a Step 1 grows along its path; Step 10/100 and Fast-MCTS's fans at once
+    const grow = run.animate && ev.points && ev.points.length > 1 && first && !(run.method || '').startsWith('fast');
+    app.ghosts.push({ points: ev.points || [], advance: ev.advance, node: ev.node, t0: grow ? performance.now() : undefined });
     if (app.ghosts.length > 40) app.ghosts.shift();
     view.invalidate();
   }
