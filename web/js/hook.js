@@ -91,7 +91,7 @@ export function installHook(app, parts) {
     mapToScreen: (x, y) => parts.view.w2s(x, y),
     treeNode: (id) => {
       const tv = treeView;
-      if (!tv.store.has(id) || !tv.store.inScope[id]) return null;
+      if (!tv.store.has(id) || !tv.lay || tv.lay.scope[id] !== 1) return null;
       return [tv.px(id) / tv.dpr, tv.py(id) / tv.dpr];
     },
     // The tree view's canvas rectangle holds the search root's place on screen (CSS px).

@@ -49,7 +49,7 @@ const methods = new MethodPanel({ select: $('#method-select'), help: $('#method-
 const heldUp = (legs) => legs.map((c, i) => (c === 'fault' && !currentBroken().has(i + 1) ? 'held' : c));
 const run = new RunController({
   changed: () => ctx.runs.update(),
-  tree: () => { treeView.hl = run.highlights; treeView.invalidate(); ctx.search.updateTreeStats(); },
+  tree: () => { treeView.hl = run.highlights; treeView.invalidateData(); ctx.search.updateTreeStats(); },
   states: (states) => ctx.runs.onLiveStates(states),
   gait: (rows) => { if (rows) gait.set(rows.map((r) => heldUp(r || ['swing', 'swing', 'swing', 'swing', 'swing', 'swing']))); else gait.clear(); },
   gaitRow: (k, legs) => gait.put(k, heldUp(legs)),

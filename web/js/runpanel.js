@@ -2,7 +2,7 @@
 // exports of a finished run (plan JSON, server-rendered pictures), and what the run's
 // events do to the rest of the page (ghost rollouts, live states, the finished plan).
 import { api } from './api.js';
-import { $, $$, toast, fmt, fmtCount, download, downloadBlob } from './ui.js';
+import { $, $$, toast, fmt, fmtCount, download, downloadBlob, setText, setDisabled } from './ui.js';
 import { validateMap } from './mapmodel.js';
 import { NONE } from './tree.js';
 import { gaitFromStates } from './gaitchart.js';
@@ -137,34 +137,39 @@ export function installRunPanel(ctx) {
   function updateRunUi() {
     const st = run.uiStatus;
     const el = $('#status');
-    el.textContent = st;
-    el.dataset.state = st;
+    setText(el, st);
+    if (el.dataset.state !== st) el.dataset.state = st;
     const active = run.active;
     const r = run.run;
     const stepMode = r && r.mode === 'step';
-    $('#run').disabled = run.busy || (active && !(stepMode && r.status === 'paused'));
-    for (const id of ['#step-1', '#step-10', '#step-100']) $(id).disabled = run.busy || (active && !stepMode) || (active && r.status === 'running');
+    setDisabled($('#run'), run.busy || (active && !(stepMode && r.status === 'paused')));
+    for (const id of ['#step-1', '#step-10', '#step-100']) setDisabled($(id), run.busy || (active && !stepMode) || (active && r.status === 'running'));
     const pause = $('#pause');
-    pause.disabled = !active || run.busy;
-    pause.textContent = active && r.status === 'paused' ? 'Resume' : 'Pause';
+    setDisabled(pause, !active || run.busy);
+    setText(pause, active && r.status === 'paused' ? 'Resume' : 'Pause');
     pause.title = active && r.status === 'paused' ? (stepMode ? 'Resume: run the stepped search to the end (P)' : 'Resume the search (P)') : 'Pause the running search (P)';
-    $('#cancel').disabled = !active;
-    $('#method-select').disabled = active;
-    $('#seed').disabled = active;
-    for (const b of $$('#legs button')) b.disabled = active;
+    setDisabled($('#cancel'), !active);
+    setDisabled($('#method-select'), active);
+    setDisabled($('#seed'), active);
+    for (const b of $$('#legs button')) setDisabled(b, !!active);
     // progress
     const p = r && r.progress;
     const m = app.doc.map;
     const goalDist = Math.hypot(m.goal.x - m.start.x, m.goal.y - m.start.y) || 1;
-    $('#progress-bar').style.width = `${p ? Math.min(100, (100 * (p.advance || 0)) / goalDist) : 0}%`;
-    $('#progress-text').textContent = p
+    const width = `${p ? Math.min(100, (100 * (p.advance || 0)) / goalDist) : 0}%`;
+    if ($('#progress-bar').style.width !== width) $('#progress-bar').style.width = width;
+    setText($('#progress-text'), p
       ? `iteration ${p.iterations} · ${fmtCount(p.nodes)} nodes · ${p.steps} steps · advance ${fmt(p.advance, 2)} m · frontier ${fmt(p.frontier, 2)} m · ${fmt(p.elapsed_s, 1)} s`
-      : r ? `${r.method}: starting…` : 'no run';
-    $('#run-id').textContent = r ? `${r.id} · ${r.method} · ${r.mode} mode` : '';
+      : r ? `${r.method}: starting…` : 'no run');
+    setText($('#run-id'), r ? `${r.id} · ${r.method} · ${r.mode} mode` : '');
     // metrics
     const res = (run.plan && run.plan.result) || (r && r.result);
     const metrics = $('#metrics');
-    if (res) {
+    const key = res ? JSON.stringify(res) + (r ? r.method : '') : '';
+    if (res && metrics.dataset.key === key) {
+      // unchanged
+    } else if (res) {
+      metrics.dataset.key = key;
       metrics.innerHTML = '';
       const head = document.createElement('span');
       head.className = res.status;
@@ -172,23 +177,25 @@ export function installRunPanel(ctx) {
       metrics.appendChild(head);
       metrics.appendChild(document.createTextNode(`\n${summary(res)}\n${res.reason || ''}`));
     } else if (st === 'error' && run.error) {
-      metrics.textContent = `error: ${run.error.message}`;
+      metrics.dataset.key = '';
+      setText(metrics, `error: ${run.error.message}`);
     } else {
-      metrics.textContent = '';
+      metrics.dataset.key = '';
+      setText(metrics, '');
     }
     // exports: only an ended run with a plan
     const canExport = !!(run.plan && r && !active);
-    $('#export-plan').disabled = !canExport;
-    $('#export-image').disabled = !canExport;
+    setDisabled($('#export-plan'), !canExport);
+    setDisabled($('#export-image'), !canExport);
     const treeOpt = $('#export-view option[value=tree]');
-    if (treeOpt) treeOpt.disabled = !(r && methods.isSearch(r.method));
+    if (treeOpt) setDisabled(treeOpt, !(r && methods.isSearch(r.method)));
     if (treeOpt && treeOpt.disabled && $('#export-view').value === 'tree') $('#export-view').value = 'top';
-    for (const b of $$('#shape-list button, #tools-panel > .row button')) if (b.id !== 'undo' && b.id !== 'redo') b.disabled = active;
-    $('#map-select').disabled = active;
-    $('#random-go').disabled = active;
-    $('#import-map').disabled = active;
-    if (active) { $('#undo').disabled = true; $('#redo').disabled = true; }
-    else { $('#undo').disabled = !app.doc.undoStack.length; $('#redo').disabled = !app.doc.redoStack.length; }
+    for (const b of $$('#shape-list button, #tools-panel > .row button')) if (b.id !== 'undo' && b.id !== 'redo') setDisabled(b, !!active);
+    setDisabled($('#map-select'), active);
+    setDisabled($('#random-go'), active);
+    setDisabled($('#import-map'), active);
+    if (active) { setDisabled($('#undo'), true); setDisabled($('#redo'), true); }
+    else { setDisabled($('#undo'), !app.doc.undoStack.length); setDisabled($('#redo'), !app.doc.redoStack.length); }
     ctx.search.update();
     ctx.playback.update();
   }

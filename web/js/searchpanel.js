@@ -2,7 +2,7 @@
 // stepped iteration's numbers: the selection table, J's four terms or the pass rule) and
 // the node inspector (GET /api/runs/{id}/nodes/{n}, drawn on the map).
 import { api } from './api.js';
-import { $, $$, fmt, fmtCount } from './ui.js';
+import { $, $$, fmt, fmtCount, setText, setHtml, setDisabled } from './ui.js';
 import { NONE } from './tree.js';
 
 const f3 = (v) => (Number.isFinite(v) ? v.toFixed(3) : '∞');
@@ -17,7 +17,7 @@ export function installSearchPanel(ctx) {
 
   function update() {
     const r = run.run;
-    if (!r || r.mode !== 'step') $('#caption').innerHTML = defaultCaption();
+    if (!r || r.mode !== 'step') setHtml($('#caption'), defaultCaption());
     treeView.emptyText = r && !methods.isSearch(r.method) ? `${r.method} is a gait: it does not search, so there is no tree.` : '';
     updateTreeStats();
   }
@@ -26,11 +26,11 @@ export function installSearchPanel(ctx) {
     const t = run.tree;
     const lay = treeView.lay;
     const r = run.run;
-    $('#tree-stats').textContent = t.count
+    setText($('#tree-stats'), t.count
       ? `${fmtCount(t.count)} nodes · root ${t.root}${lay ? ` · ${fmtCount(lay.nodes)} shown` : ''}${lay && lay.collapsed ? ` · ${fmtCount(lay.collapsed)} folded` : ''}${r ? ` · iteration ${r.progress ? r.progress.iterations : run.iterations}` : ''}`
-      : '';
-    $('#value-range').textContent = Number.isFinite(t.vmin) ? `value ${t.vmin.toFixed(2)} … ${t.vmax.toFixed(2)}` : 'value';
-    $('#phase-next').disabled = !run.phasesPending;
+      : '');
+    setText($('#value-range'), Number.isFinite(t.vmin) ? `value ${t.vmin.toFixed(2)} … ${t.vmax.toFixed(2)}` : 'value');
+    setDisabled($('#phase-next'), !run.phasesPending);
   }
 
   function setPhase(p) {
@@ -60,7 +60,7 @@ export function installSearchPanel(ctx) {
 
   function setCaption(html) {
     const c = $('#caption');
-    c.innerHTML = html || defaultCaption();
+    setHtml(c, html || defaultCaption());
     c.scrollTop = c.scrollHeight;
   }
 

@@ -7,7 +7,7 @@
 
 const NONE = -1;
 const ARRAYS = ['present', 'parent', 'first', 'last', 'next', 'depth', 'visits', 'value', 'step', 'advance', 'x', 'y',
-  'support', 'lx', 'inScope', 'left', 'order'];
+  'support'];
 
 export class TreeStore {
   constructor() { this.reset(); }
@@ -51,10 +51,6 @@ export class TreeStore {
     this.x = f(Float32Array, this.x);
     this.y = f(Float32Array, this.y);
     this.support = f(Uint8Array, this.support);
-    this.lx = f(Float32Array, this.lx); // layout: centre of the node's interval, in leaf units
-    this.inScope = f(Uint8Array, this.inScope);
-    this.left = new Float64Array(cap);
-    this.order = new Int32Array(cap);
     this.cap = cap;
   }
 
@@ -129,74 +125,115 @@ export class TreeStore {
     };
   }
 
-  // Lays out the subtree of `top` (the search root, or the whole tree): fills lx for the
-  // nodes in it and inScope. A wide fan (more than FAN children) shows its children that
-  // have children of their own, the `pinned` ones (highlighted or clicked) and its most
-  // visited leaves up to FAN; the other leaves fold into one slot with their count
-  // (fold[id], at lx position foldX[id]). Each shown subtree gets a width proportional to
-  // its shown leaves. Returns {top, width (leaf slots), maxDepth, minDepth, nodes,
-  // collapsed (leaves folded), folds (ids with a fold), order} where order lists the laid
-  // out ids in DFS order (parents before children). Two O(subtree) passes.
-  layout(top, pinned = null) {
-    const t0 = performance.now();
-    if (!this.has(top)) return { top, width: 0, nodes: 0, maxDepth: 0, minDepth: 0, collapsed: 0, folds: [], order: new Int32Array(0), ms: 0 };
-    if (!this.fold || this.fold.length < this.cap) { this.fold = new Int32Array(this.cap); this.foldX = new Float32Array(this.cap); this.wid = new Float64Array(this.cap); }
-    this.inScope.fill(0, 0, this.maxId + 1);
-    const order = this.order, left = this.left, wid = this.wid, fold = this.fold;
-    let n = 0, collapsed = 0;
+  // Lays out the subtree of `top` (the search root, or the whole tree) at once; see
+  // layoutJob().
+  layout(top, pinned = null, shown = null) {
+    const job = this.layoutJob(top, pinned, shown);
+    job.step(Infinity);
+    return job.result;
+  }
+
+  // A layout of the subtree of `top` that can run in slices (job.step(budgetMs) returns
+  // true once done; job.result is then the layout), so a big tree never blocks a frame for
+  // long. It writes into one of two sets of arrays, so the layout on screen stays intact
+  // while the next one is computed (`shown`: the layout on screen, whose arrays are not
+  // touched); nodes added meanwhile wait for the next layout.
+  // A wide fan (more than FAN children) shows its children that have children of their
+  // own, the `pinned` ones (highlighted or clicked) and its most visited leaves up to FAN;
+  // the other leaves fold into one slot with their count (fold[id], at foldX[id]). Each
+  // shown subtree gets a width proportional to its shown leaves. The result: {top, width
+  // (leaf slots), maxDepth, minDepth, nodes, collapsed (leaves folded), folds (ids with a
+  // fold), order (shown ids, parents first), lx (centre of each node's interval, in leaf
+  // units), scope (1 for a shown node), fold, foldX, ms}. Three O(subtree) passes.
+  layoutJob(top, pinned = null, shown = null) {
+    const cap = this.cap;
+    const bufs = (this.bufs ||= [null, null]);
+    const i = bufs[0] && shown && bufs[0].lx === shown.lx ? 1 : 0;
+    let B = bufs[i];
+    if (!B || B.cap < cap) {
+      B = bufs[i] = {
+        cap, lx: new Float32Array(cap), scope: new Uint8Array(cap), fold: new Int32Array(cap), foldX: new Float32Array(cap),
+        wid: new Float64Array(cap), left: new Float64Array(cap), order: new Int32Array(cap),
+      };
+    }
+    const gen = this.layoutSteps(top, pinned, B, cap);
+    const job = {
+      result: null, ms: 0,
+      step: (budget) => {
+        if (job.result) return true;
+        const t0 = performance.now();
+        for (;;) {
+          const r = gen.next();
+          if (r.done) { job.ms += performance.now() - t0; job.result = { ...r.value, ms: job.ms }; return true; }
+          if (performance.now() - t0 >= budget) { job.ms += performance.now() - t0; return false; }
+        }
+      },
+    };
+    return job;
+  }
+
+  *layoutSteps(top, pinned, B, cap) {
+    const empty = { top, width: 0, nodes: 0, maxDepth: 0, minDepth: 0, collapsed: 0, folds: [], order: new Int32Array(0), lx: B.lx, scope: B.scope, fold: B.fold, foldX: B.foldX };
+    if (!this.has(top) || top >= cap) return empty;
+    const { lx, scope, fold, foldX, wid, left, order } = B;
+    const first = this.first, next = this.next, visits = this.visits, depth = this.depth;
+    const SLICE = 4096;
+    scope.fill(0);
+    let n = 0, collapsed = 0, tick = 0;
     const folds = [];
-    // pass 1: preorder of the shown nodes, marking the folded leaves
+    const isInterior = (c) => first[c] !== NONE;
+    // pass 1: preorder of the shown nodes (ids the arrays hold), marking folded leaves
     const stack = [top];
-    let maxDepth = this.depth[top];
+    let maxDepth = depth[top];
     const kids = [];
     while (stack.length) {
+      if (++tick % SLICE === 0) yield;
       const id = stack.pop();
       order[n++] = id;
-      this.inScope[id] = 1;
+      scope[id] = 1;
       fold[id] = 0;
-      if (this.depth[id] > maxDepth) maxDepth = this.depth[id];
+      if (depth[id] > maxDepth) maxDepth = depth[id];
       kids.length = 0;
-      for (let c = this.first[id]; c !== NONE; c = this.next[c]) kids.push(c);
+      for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap) kids.push(c);
       if (kids.length <= FAN) {
         for (let j = kids.length - 1; j >= 0; j--) stack.push(kids[j]);
         continue;
       }
       // a wide fan: interior and pinned children always, then the most visited leaves
       let keep = 0;
-      for (const c of kids) if (this.first[c] !== NONE || (pinned && pinned.has(c))) keep++;
-      const leaves = kids.filter((c) => !(this.first[c] !== NONE || (pinned && pinned.has(c))));
-      leaves.sort((a, b) => this.visits[b] - this.visits[a]);
-      const room = Math.max(0, FAN - 1 - keep);
-      const shownLeaf = new Set(leaves.slice(0, room));
+      for (const c of kids) if (isInterior(c) || (pinned && pinned.has(c))) keep++;
+      const leaves = kids.filter((c) => !(isInterior(c) || (pinned && pinned.has(c))));
+      leaves.sort((a, b) => visits[b] - visits[a]);
+      const shownLeaf = new Set(leaves.slice(0, Math.max(0, FAN - 1 - keep)));
       fold[id] = leaves.length - shownLeaf.size;
       collapsed += fold[id];
       if (fold[id]) folds.push(id);
       for (let j = kids.length - 1; j >= 0; j--) {
         const c = kids[j];
-        if (this.first[c] !== NONE || (pinned && pinned.has(c)) || shownLeaf.has(c)) stack.push(c);
-        else this.inScope[c] = 2; // folded (not drawn): marked so the push below skips it
+        if (isInterior(c) || (pinned && pinned.has(c)) || shownLeaf.has(c)) stack.push(c);
       }
     }
-    // pass 2: widths, children before parents (reverse preorder)
+    // pass 2: widths, children before parents (reverse preorder); only the nodes of pass 1
+    // count (scope 1), so children added since are left for the next layout
     for (let k = n - 1; k >= 0; k--) {
+      if (++tick % SLICE === 0) yield;
       const id = order[k];
       let w = fold[id] ? 1 : 0;
-      for (let c = this.first[id]; c !== NONE; c = this.next[c]) if (this.inScope[c] === 1) w += wid[c];
+      for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap && scope[c] === 1) w += wid[c];
       wid[id] = w || 1;
     }
     // pass 3: positions, parents before children
     left[top] = 0;
     for (let k = 0; k < n; k++) {
+      if (++tick % SLICE === 0) yield;
       const id = order[k];
-      this.lx[id] = left[id] + wid[id] / 2;
+      lx[id] = left[id] + wid[id] / 2;
       let x = left[id];
-      for (let c = this.first[id]; c !== NONE; c = this.next[c]) if (this.inScope[c] === 1) { left[c] = x; x += wid[c]; }
-      if (fold[id]) this.foldX[id] = x + 0.5;
+      for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap && scope[c] === 1) { left[c] = x; x += wid[c]; }
+      if (fold[id]) foldX[id] = x + 0.5;
     }
-    for (let k = 0; k < n; k++) { const id = order[k]; for (let c = this.first[id]; c !== NONE; c = this.next[c]) if (this.inScope[c] === 2) this.inScope[c] = 0; }
-    return { top, width: wid[top], nodes: n, maxDepth, minDepth: this.depth[top], collapsed, folds, order: order.subarray(0, n), ms: performance.now() - t0 };
+    return { top, width: wid[top], nodes: n, maxDepth, minDepth: depth[top], collapsed, folds, order: order.subarray(0, n), lx, scope, fold, foldX };
   }
-
 }
 
 // A node with more children than this shows only some of its leaves (see layout()).

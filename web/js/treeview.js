@@ -22,6 +22,10 @@ export const valueColour = (t) => {
 const EDGE = (255 << 24) | (0xc8 << 16) | (0xc2 << 8) | 0xbc;
 const EDGE_DIM = (255 << 24) | (0xec << 16) | (0xea << 8) | 0xe8;
 const BG = (255 << 24) | (0xfd << 16) | (0xfc << 8) | 0xfb;
+// Above this many nodes the tree is laid out and drawn at a cadence while it streams.
+const BIG = 20000;
+// Main-thread time a sliced layout takes per frame (ms).
+const SLICE_MS = 6;
 const FOLD = (255 << 24) | (0x8a << 16) | (0x80 << 8) | 0x78;
 
 export class TreeView {
@@ -58,6 +62,20 @@ export class TreeView {
     this.pending = true;
     requestAnimationFrame(() => { this.pending = false; this.draw(); });
   }
+  // How often a big tree (over BIG nodes) is laid out and drawn while it streams: every
+  // 120 ms, or every six layout times when a layout takes longer, so that layout and
+  // drawing take a small share of the main thread.
+  cadence() { return Math.max(120, 6 * (this.stats.layoutMs || 0)); }
+  // The tree's data changed (a batch of events). A big tree redraws with its layout's
+  // cadence only: between layouts its new nodes would not show anyway, and the values'
+  // colours can wait as long. Pan, zoom, hover and clicks call invalidate() and redraw at
+  // the next frame.
+  invalidateData() {
+    if (this.store.count <= BIG || this.forceLayout) { this.invalidate(); return; }
+    const wait = this.cadence() - (performance.now() - (this.drawnAt || 0));
+    if (wait <= 0) { this.invalidate(); return; }
+    if (!this.dataTimer) this.dataTimer = setTimeout(() => { this.dataTimer = null; this.invalidate(); }, wait);
+  }
   setScope(s) { this.scope = s; this.layKey = ''; this.autoFit = true; this.invalidate(); }
   set emptyText(t) { if (t !== this._emptyText) { this._emptyText = t; this.invalidate(); } }
   get emptyText() { return this._emptyText; }
@@ -70,33 +88,49 @@ export class TreeView {
   }
   ensureLayout() {
     const key = this.store.structVersion + ':' + this.scope + ':' + this.topNode();
-    if (key !== this.layKey || !this.lay) {
-      // While a big tree streams in, lay it out at most every 120 ms, or every six layout
-      // times when a layout takes longer (so layouts take at most a sixth of the main
-      // thread); the nodes added in between appear with the next layout. Pan, zoom and
-      // value changes redraw at once.
+    const top = this.topNode();
+    const sameTop = this.lay && this.lay.top === top && this.layScope === this.scope;
+    // a sliced layout in progress: advance it for a few ms per frame, show it when done
+    if (this.job) {
+      if (!sameTop || this.forceLayout) this.job = null; // superseded: lay out at once below
+      else if (this.job.step(SLICE_MS)) { this.adopt(this.job.result, this.jobKey); this.job = null; }
+      else this.invalidate();
+    }
+    if (!this.job && (key !== this.layKey || !this.lay)) {
+      // While a big tree streams in, lay it out at most every cadence() ms, in slices of a
+      // few ms per frame (the nodes added in between appear with the next layout). A new
+      // top, a small tree or a first layout is laid out at once. Pan, zoom and value
+      // changes redraw at once.
       const now = performance.now();
-      const sameTop = this.lay && this.lay.top === this.topNode() && this.layScope === this.scope;
-      const every = Math.max(120, 6 * (this.stats.layoutMs || 0));
-      if (sameTop && this.store.count > 20000 && now - (this.layAt || 0) < every && !this.forceLayout) {
+      const every = this.cadence();
+      const big = sameTop && this.store.count > BIG && !this.forceLayout;
+      if (big && now - (this.layAt || 0) < every) {
         if (!this.relayTimer) this.relayTimer = setTimeout(() => { this.relayTimer = null; this.invalidate(); }, every + 10 - (now - (this.layAt || 0)));
-      } else {
-        // Zoomed or panned by hand and the top moved (the sliding root slid, a new search
-        // began): keep the zoom and put the new top where the old one was on screen, so the
-        // view follows the search root instead of staring at where it used to be.
-        const top = this.topNode();
-        const follow = !this.autoFit && this.lay && this.lay.top !== top && this.store.has(this.lay.top);
-        const oldX = follow ? this.px(this.lay.top) : 0, oldY = follow ? this.py(this.lay.top) : 0;
-        this.lay = this.store.layout(top, this.pinned());
-        if (follow) { this.tx += oldX - this.px(top); this.ty += oldY - this.py(top); }
-        this.layKey = key;
+      } else if (big) {
+        this.job = this.store.layoutJob(top, this.pinned(), this.lay);
+        this.jobKey = key;
         this.layAt = now;
-        this.layScope = this.scope;
-        this.stats.layoutMs = this.lay.ms;
+        if (this.job.step(SLICE_MS)) { this.adopt(this.job.result, key); this.job = null; } else this.invalidate();
+      } else {
+        this.layAt = now;
+        this.adopt(this.store.layout(top, this.pinned(), this.lay), key);
       }
     }
     if (this.autoFit) this.doFit();
     return this.lay;
+  }
+  // Puts a finished layout on screen. Zoomed or panned by hand and the top moved (the
+  // sliding root slid, a new search began): keep the zoom and put the new top where the
+  // old one was on screen, so the view follows the search root instead of staring at where
+  // it used to be.
+  adopt(L, key) {
+    const follow = !this.autoFit && this.lay && this.lay.top !== L.top && this.store.has(this.lay.top) && this.lay.scope[this.lay.top];
+    const oldX = follow ? this.px(this.lay.top) : 0, oldY = follow ? this.py(this.lay.top) : 0;
+    this.lay = L;
+    if (follow) { this.tx += oldX - this.px(L.top); this.ty += oldY - this.py(L.top); }
+    this.layKey = key;
+    this.layScope = this.scope;
+    this.stats.layoutMs = L.ms;
   }
   // Nodes a fold must not hide: the phase highlights and the clicked node.
   pinned() {
@@ -117,7 +151,7 @@ export class TreeView {
     this.tx = pad; this.ty = pad + 22 * this.dpr - L.minDepth * this.ky;
   }
   // Device-pixel position of a node.
-  px(id) { return this.tx + this.store.lx[id] * this.kx; }
+  px(id) { return this.tx + this.lay.lx[id] * this.kx; }
   py(id) { return this.ty + this.store.depth[id] * this.ky; }
   // Node radius in device px: a base that grows with the spacing of the leaves (so a small
   // tree has visible nodes), plus a term in log(visits).
@@ -141,7 +175,7 @@ export class TreeView {
     const s = this.store;
     const L = s.count ? this.ensureLayout() : null;
     if (L && L.nodes) {
-      const order = L.order, lx = s.lx, depth = s.depth, par = s.parent;
+      const order = L.order, lx = L.lx, depth = s.depth;
       // all values equal (or none yet): the middle of the colour map
       const flat = !(s.vmax > s.vmin);
       const vmin = flat ? s.vmin - 0.5 : s.vmin, span = flat ? 1 : s.vmax - s.vmin;
@@ -149,17 +183,17 @@ export class TreeView {
       // edges as elbows: parent down to mid-level, one bar across its children, a stub down
       // to each child; a fan of k children costs about k * ky/2 + its width in pixels
       const half = this.ky / 2;
-      const scope = s.inScope, fold = s.fold;
+      const scope = L.scope, fold = L.fold;
       for (let k = 0; k < L.nodes; k++) {
         const id = order[k];
         if (s.first[id] === NONE) continue;
         // the shown children (a wide fan's folded leaves are not) and the fold slot
         let f = NONE, l = NONE;
-        for (let c = s.first[id]; c !== NONE; c = s.next[c]) if (scope[c]) { if (f === NONE) f = c; l = c; }
+        for (let c = s.first[id]; c !== NONE; c = s.next[c]) if (scope[c] === 1) { if (f === NONE) f = c; l = c; }
         const folded = fold[id] > 0;
         const col = inRoot && !inRoot[id] ? EDGE_DIM : EDGE;
         const x0 = this.tx + lx[id] * this.kx, y0 = this.ty + depth[id] * this.ky, ym = y0 + half;
-        const xfold = folded ? this.tx + s.foldX[id] * this.kx : NaN;
+        const xfold = folded ? this.tx + L.foldX[id] * this.kx : NaN;
         if (f === NONE && !folded) continue;
         vline(buf, W, H, x0, y0, ym, col);
         const xf = f !== NONE ? this.tx + lx[f] * this.kx : xfold, xl = folded ? xfold : this.tx + lx[l] * this.kx;
@@ -167,7 +201,7 @@ export class TreeView {
         if (folded) fill(buf, W, H, xfold - 2 * this.dpr, ym + half - 2 * this.dpr, xfold + 2 * this.dpr, ym + half + 2 * this.dpr, FOLD);
         if (f === NONE) continue;
         if (this.kx >= 0.5) {
-          for (let c = f; c !== NONE; c = s.next[c]) if (scope[c]) vline(buf, W, H, this.tx + lx[c] * this.kx, ym, ym + half, inRoot && !inRoot[c] ? EDGE_DIM : EDGE);
+          for (let c = f; c !== NONE; c = s.next[c]) if (scope[c] === 1) vline(buf, W, H, this.tx + lx[c] * this.kx, ym, ym + half, inRoot && !inRoot[c] ? EDGE_DIM : EDGE);
         } else if (xl - xf < 1) {
           vline(buf, W, H, xf, ym, ym + half, col);
         } else {
@@ -213,6 +247,7 @@ export class TreeView {
     T.push(performance.now());
     this.sect = T.map((t, k) => (k ? t - T[k - 1] : 0)).slice(1);
     this.stats.drawMs = performance.now() - t0;
+    this.drawnAt = performance.now();
     this.stats.frames++;
     if (this.onDrawn) this.onDrawn();
   }
@@ -246,20 +281,20 @@ export class TreeView {
     ctx.setTransform(1, 0, 0, 1, 0, 0);
     const P = (id) => [this.px(id), this.py(id)];
     const polyline = (ids, colour, width) => {
-      const pts = ids.filter((id) => s.has(id) && s.inScope[id]);
+      const pts = ids.filter((id) => s.has(id) && L.scope[id] === 1);
       if (pts.length < 1) return;
       ctx.beginPath();
       pts.forEach((id, k) => { const [x, y] = P(id); if (k) ctx.lineTo(x, y); else ctx.moveTo(x, y); });
       ctx.strokeStyle = colour; ctx.lineWidth = width * d; ctx.lineJoin = 'round'; ctx.stroke();
     };
     const ring = (id, colour, extra = 3, width = 2) => {
-      if (!s.has(id) || !s.inScope[id]) return;
+      if (!s.has(id) || L.scope[id] !== 1) return;
       const [x, y] = P(id);
       ctx.beginPath(); ctx.arc(x, y, this.radius(id) + extra * d, 0, Math.PI * 2);
       ctx.strokeStyle = colour; ctx.lineWidth = width * d; ctx.stroke();
     };
     const label = (id, text, colour, dy = -8) => {
-      if (!s.has(id) || !s.inScope[id]) return;
+      if (!s.has(id) || L.scope[id] !== 1) return;
       const [x, y] = P(id);
       ctx.font = `${10 * d}px "DejaVu Sans", sans-serif`;
       const w = ctx.measureText(text).width + 6 * d;
@@ -297,8 +332,8 @@ export class TreeView {
     if (L && L.folds.length && this.kx >= 18 * d) {
       ctx.font = `${9 * d}px "DejaVu Sans", sans-serif`; ctx.fillStyle = '#6b625a'; ctx.textAlign = 'center';
       for (const id of L.folds.slice(0, 300)) {
-        const x = this.tx + s.foldX[id] * this.kx, y = this.ty + (s.depth[id] + 1) * this.ky + 12 * d;
-        if (x > -20 && x < this.canvas.width + 20 && y > 0 && y < this.canvas.height + 10) ctx.fillText(`+${s.fold[id]}`, x, y);
+        const x = this.tx + L.foldX[id] * this.kx, y = this.ty + (s.depth[id] + 1) * this.ky + 12 * d;
+        if (x > -20 && x < this.canvas.width + 20 && y > 0 && y < this.canvas.height + 10) ctx.fillText(`+${L.fold[id]}`, x, y);
       }
       ctx.textAlign = 'left';
     }
@@ -307,7 +342,7 @@ export class TreeView {
       polyline(s.pathFromRoot(this.selected, this.topNode()), 'rgba(173,20,87,0.8)', 2);
       ring(this.selected, '#ad1457', 5, 2.5);
     }
-    if (this.hover !== NONE && s.has(this.hover) && s.inScope[this.hover]) {
+    if (this.hover !== NONE && s.has(this.hover) && L.scope[this.hover] === 1) {
       const n = s.node(this.hover);
       label(this.hover, `#${n.id}  n=${n.visits}  v=${fmt(n.value)}  d=${n.depth}  ${n.support}`, '#111', -12);
     }
@@ -321,7 +356,7 @@ export class TreeView {
     const o = this.lay.order;
     for (let k = 0; k < this.lay.nodes; k++) {
       const id = o[k];
-      const dx = this.tx + s.lx[id] * this.kx - x, dy = this.ty + s.depth[id] * this.ky - y;
+      const dx = this.tx + this.lay.lx[id] * this.kx - x, dy = this.ty + s.depth[id] * this.ky - y;
       const dd = dx * dx + dy * dy - this.radius(id) ** 2;
       if (dd < bd) { bd = dd; best = id; }
     }

@@ -13,6 +13,12 @@ export function toast(text, kind = 'info', ms) {
   toastTimer = setTimeout(() => { el.hidden = true; }, ms || (kind === 'error' ? 7000 : 3500));
 }
 
+// DOM writes that touch the element only when the value changes: the run box is updated
+// on every event batch, and an unchanged write still costs a style and layout pass.
+export function setText(el, text) { if (el.textContent !== text) el.textContent = text; }
+export function setHtml(el, html) { if (el.dataset.html !== html) { el.innerHTML = html; el.dataset.html = html; } }
+export function setDisabled(el, d) { d = !!d; if (el.disabled !== d) el.disabled = d; }
+
 export const fmt = (v, d = 3) => (v === null || v === undefined || !Number.isFinite(Number(v)) ? '—' : Number(v).toFixed(d));
 export function fmtCount(n) {
   if (n === null || n === undefined) return '—';
