@@ -154,6 +154,7 @@ export class TreeStore {
       B = bufs[i] = {
         cap, lx: new Float32Array(cap), scope: new Uint8Array(cap), fold: new Int32Array(cap), foldX: new Float32Array(cap),
         wid: new Float64Array(cap), left: new Float64Array(cap), order: new Int32Array(cap),
+        kidStart: new Int32Array(cap + 1), flat: new Int32Array(cap),
       };
     }
     const gen = this.layoutSteps(top, pinned, B, cap);
@@ -175,51 +176,68 @@ export class TreeStore {
   *layoutSteps(top, pinned, B, cap) {
     const empty = { top, width: 0, nodes: 0, maxDepth: 0, minDepth: 0, collapsed: 0, folds: [], order: new Int32Array(0), lx: B.lx, scope: B.scope, fold: B.fold, foldX: B.foldX };
     if (!this.has(top) || top >= cap) return empty;
-    const { lx, scope, fold, foldX, wid, left, order } = B;
+    const { lx, scope, fold, foldX, wid, left, order, kidStart, flat } = B;
     const first = this.first, next = this.next, visits = this.visits, depth = this.depth;
     const SLICE = 4096;
     scope.fill(0);
-    let n = 0, collapsed = 0, tick = 0;
+    // the shown children of order[k], left to right, are flat[kidStart[k] .. kidStart[k+1])
+    let n = 0, collapsed = 0, tick = 0, nflat = 0;
     const folds = [];
-    const isInterior = (c) => first[c] !== NONE;
-    // pass 1: preorder of the shown nodes (ids the arrays hold), marking folded leaves
+    // pass 1: preorder of the shown nodes (ids the arrays hold), marking folded leaves;
+    // `mark` flags pinned nodes (1) and a wide fan's shown leaves (2) while it is looked at
+    const mark = B.mark || (B.mark = new Uint8Array(cap));
+    if (pinned) for (const p of pinned) if (p >= 0 && p < cap) mark[p] = 1;
     const stack = [top];
     let maxDepth = depth[top];
-    const kids = [];
+    const best = []; // a wide fan's most visited leaves, most visited first
     while (stack.length) {
       if (++tick % SLICE === 0) yield;
       const id = stack.pop();
+      kidStart[n] = nflat;
       order[n++] = id;
       scope[id] = 1;
       fold[id] = 0;
       if (depth[id] > maxDepth) maxDepth = depth[id];
-      kids.length = 0;
-      for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap) kids.push(c);
-      if (kids.length <= FAN) {
-        for (let j = kids.length - 1; j >= 0; j--) stack.push(kids[j]);
-        continue;
+      let k = 0;
+      for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap) k++;
+      const s0 = nflat;
+      if (k <= FAN) {
+        for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap) flat[nflat++] = c;
+      } else {
+        // a wide fan: interior and pinned children always, then the most visited leaves
+        let keep = 0;
+        for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap && (first[c] !== NONE || mark[c] === 1)) keep++;
+        const room = Math.max(0, FAN - 1 - keep);
+        best.length = 0;
+        let leaves = 0;
+        for (let c = first[id]; c !== NONE; c = next[c]) {
+          if (c >= cap || first[c] !== NONE || mark[c] === 1) continue;
+          leaves++;
+          if (!room || (best.length === room && visits[c] <= visits[best[room - 1]])) continue;
+          if (best.length === room) best.pop();
+          let j = best.length;
+          best.push(c);
+          while (j > 0 && visits[best[j - 1]] < visits[c]) { best[j] = best[j - 1]; j--; }
+          best[j] = c;
+        }
+        for (const c of best) mark[c] = 2;
+        fold[id] = leaves - best.length;
+        collapsed += fold[id];
+        if (fold[id]) folds.push(id);
+        for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap && (first[c] !== NONE || mark[c])) flat[nflat++] = c;
+        for (const c of best) mark[c] = 0;
       }
-      // a wide fan: interior and pinned children always, then the most visited leaves
-      let keep = 0;
-      for (const c of kids) if (isInterior(c) || (pinned && pinned.has(c))) keep++;
-      const leaves = kids.filter((c) => !(isInterior(c) || (pinned && pinned.has(c))));
-      leaves.sort((a, b) => visits[b] - visits[a]);
-      const shownLeaf = new Set(leaves.slice(0, Math.max(0, FAN - 1 - keep)));
-      fold[id] = leaves.length - shownLeaf.size;
-      collapsed += fold[id];
-      if (fold[id]) folds.push(id);
-      for (let j = kids.length - 1; j >= 0; j--) {
-        const c = kids[j];
-        if (isInterior(c) || (pinned && pinned.has(c)) || shownLeaf.has(c)) stack.push(c);
-      }
+      for (let j = nflat - 1; j >= s0; j--) stack.push(flat[j]);
     }
-    // pass 2: widths, children before parents (reverse preorder); only the nodes of pass 1
-    // count (scope 1), so children added since are left for the next layout
+    kidStart[n] = nflat;
+    if (pinned) for (const p of pinned) if (p >= 0 && p < cap) mark[p] = 0;
+    // pass 2: widths, children before parents (reverse preorder); only the children pass 1
+    // listed count, so children added since are left for the next layout
     for (let k = n - 1; k >= 0; k--) {
       if (++tick % SLICE === 0) yield;
       const id = order[k];
       let w = fold[id] ? 1 : 0;
-      for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap && scope[c] === 1) w += wid[c];
+      for (let j = kidStart[k], e = kidStart[k + 1]; j < e; j++) w += wid[flat[j]];
       wid[id] = w || 1;
     }
     // pass 3: positions, parents before children
@@ -229,7 +247,7 @@ export class TreeStore {
       const id = order[k];
       lx[id] = left[id] + wid[id] / 2;
       let x = left[id];
-      for (let c = first[id]; c !== NONE; c = next[c]) if (c < cap && scope[c] === 1) { left[c] = x; x += wid[c]; }
+      for (let j = kidStart[k], e = kidStart[k + 1]; j < e; j++) { const c = flat[j]; left[c] = x; x += wid[c]; }
       if (fold[id]) foldX[id] = x + 0.5;
     }
     return { top, width: wid[top], nodes: n, maxDepth, minDepth: depth[top], collapsed, folds, order: order.subarray(0, n), lx, scope, fold, foldX };
