@@ -11,11 +11,6 @@ const legsOf = (mask) => {
   return sw.length ? `swings ${sw.join(' ')}` : 'keeps all six feet down (a pure body shift)';
 };
 
-export function ucb(value, visits, parentVisits, c) {
-  if (!visits) return Infinity;
-  return value + c * Math.sqrt((2 * Math.log(Math.max(1, parentVisits))) / visits);
-}
-
 // The choices a select event made, level by level, with the numbers UCB compared: for each
 // node on the path (but the last), every child with its visits n, value (X = passes / n for
 // standard MCTS, max J for Sliding-MCTS), exploration term C·sqrt(2 ln N / n) and UCB, the
