@@ -1,8 +1,8 @@
 // Screenshot comparison against stored baselines (tests/e2e/baselines/NAME.png) with a
 // tolerance: pixelmatch counts the pixels whose colour differs beyond `threshold`, and the
 // test fails when more than `maxDiffRatio` of all pixels differ. On failure the actual
-// image and a diff image go to tests/e2e/artifacts/. UPDATE_BASELINES=1 rewrites the
-// baselines instead (review them before committing).
+// image and a diff image go to tests/e2e/artifacts/. A missing baseline fails too.
+// UPDATE_BASELINES=1 writes the baselines instead (review them before committing).
 import fs from 'node:fs';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -22,14 +22,15 @@ export async function expectScreenshot(page, name, { clip, locator, maxDiffRatio
   const buf = locator ? await locator.screenshot(opts) : await page.screenshot({ ...opts, clip });
   fs.mkdirSync(ARTIFACTS, { recursive: true });
   const base = path.join(BASELINES, name + '.png');
-  if (process.env.UPDATE_BASELINES === '1' || !fs.existsSync(base)) {
-    if (!fs.existsSync(base) && process.env.UPDATE_BASELINES !== '1' && process.env.CI) {
-      fs.writeFileSync(path.join(ARTIFACTS, name + '.actual.png'), buf);
-      throw new Error(`no baseline ${name}.png (run with UPDATE_BASELINES=1 to create it)`);
-    }
+  if (process.env.UPDATE_BASELINES === '1') {
     fs.mkdirSync(BASELINES, { recursive: true });
     fs.writeFileSync(base, buf);
     return { updated: true, diff: 0 };
+  }
+  if (!fs.existsSync(base)) {
+    // A missing baseline fails: baselines are written only on purpose (UPDATE_BASELINES=1).
+    fs.writeFileSync(path.join(ARTIFACTS, name + '.actual.png'), buf);
+    throw new Error(`no baseline ${name}.png in ${BASELINES}; actual image in ${ARTIFACTS} (make baselines on purpose with UPDATE_BASELINES=1, then review them)`);
   }
   const a = PNG.sync.read(buf), b = PNG.sync.read(fs.readFileSync(base));
   if (a.width !== b.width || a.height !== b.height) {
