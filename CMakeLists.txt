@@ -8,7 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-option(HEXPLAN_TESTS "Build the GoogleTest suites" ON)
+option(HEXPLAN_TESTS "Build the test suites (GoogleTest, the install test); ./test turns it on" OFF)
 option(HEXPLAN_BENCH "Build the Google Benchmark microbenchmarks (tests/bench)" OFF)
 option(HEXPLAN_WERROR "Treat warnings as errors" OFF)
 option(HEXPLAN_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
@@ -29,11 +29,26 @@ if(HEXPLAN_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Where the binary finds assets/, maps/ and web/ when run from the build tree.
+# Static libraries go into the loadable renderer (server/render) too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+# The installed layout: PREFIX/bin/hexplan, the renderer in PREFIX/lib/hexplan/, the data
+# (web/, maps/, assets/) in PREFIX/share/hexplan/. The binary finds both relative to itself.
+include(GNUInstallDirs)
+set(HEXPLAN_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/hexplan")
+set(HEXPLAN_INSTALL_PKGLIBDIR "${CMAKE_INSTALL_LIBDIR}/hexplan")
+file(RELATIVE_PATH HEXPLAN_DATA_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${HEXPLAN_INSTALL_DATADIR}")
+file(RELATIVE_PATH HEXPLAN_LIB_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${HEXPLAN_INSTALL_PKGLIBDIR}")
+# A binary inside this build tree uses the source tree's data and the build tree's renderer.
 set(HEXPLAN_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
+set(HEXPLAN_BUILD_ROOT "${CMAKE_BINARY_DIR}")
 
 add_subdirectory(planner)
 add_subdirectory(server)
+
+install(TARGETS hexplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS hexplan_render_module LIBRARY DESTINATION ${HEXPLAN_INSTALL_PKGLIBDIR})
+install(DIRECTORY web maps assets DESTINATION ${HEXPLAN_INSTALL_DATADIR})
 
 if(HEXPLAN_TESTS)
   enable_testing()

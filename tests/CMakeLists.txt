@@ -17,9 +17,9 @@ target_compile_definitions(io_tests PRIVATE HEXPLAN_BINARY="$<TARGET_FILE:hexpla
 add_dependencies(io_tests hexplan)
 gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXPLAN_ROOT=${HEXPLAN_SOURCE_ROOT}")
 
-# Test suites of the subsystems, each in its own folder with its own CMakeLists.
-foreach(sub render http bench_bookkeeping)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
-    add_subdirectory(${sub})
-  endif()
-endforeach()
+# Test suites of the subsystems, each in its own folder with its own CMakeLists (a missing
+# one fails the configuration).
+add_subdirectory(render)
+add_subdirectory(http)
+add_subdirectory(bench_bookkeeping)
+add_subdirectory(install)

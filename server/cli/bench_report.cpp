@@ -3,9 +3,7 @@
 #include "io/files.h"
 #include "plan/plan.h"
 
-#ifdef HEXPLAN_HAVE_RENDER
-#include "render/chart.h"
-#endif
+#include "render/renderer.h"
 
 #include <algorithm>
 #include <cmath>
@@ -129,7 +127,6 @@ std::string summary_md(const std::vector<BenchCell>& cells, const io::json& conf
   return out.str();
 }
 
-#ifdef HEXPLAN_HAVE_RENDER
 std::vector<std::string> write_figures(const std::filesystem::path& dir, const std::vector<BenchRow>& rows,
                                        const std::vector<BenchCell>& cells, const std::vector<int>& densities,
                                        const std::vector<std::string>& methods) {
@@ -159,7 +156,7 @@ std::vector<std::string> write_figures(const std::filesystem::path& dir, const s
         }
       if (!s.x.empty()) c.series.push_back(s);
     }
-    save("fig10_advance_per_map_" + std::to_string(d) + ".png", render::render_line_chart_png(c, 1100, 600));
+    save("fig10_advance_per_map_" + std::to_string(d) + ".png", render::loaded::line_chart_png(c, 1100, 600));
   }
   auto cell = [&](int d, const std::string& m) -> const BenchCell* {
     for (const BenchCell& c : cells)
@@ -207,19 +204,12 @@ std::vector<std::string> write_figures(const std::filesystem::path& dir, const s
     mean_adv.series.push_back(adv);
     mean_step.series.push_back(step);
   }
-  save("fig11a_advance_bands.png", render::render_line_chart_png(bands, 1100, 600));
-  save("fig11b_mean_advance.png", render::render_bar_chart_png(mean_adv, 1100, 600));
-  save("fig11c_mean_step_length.png", render::render_bar_chart_png(mean_step, 1100, 600));
-  save("fig12a_time_per_step.png", render::render_line_chart_png(times, 1100, 600));
+  save("fig11a_advance_bands.png", render::loaded::line_chart_png(bands, 1100, 600));
+  save("fig11b_mean_advance.png", render::loaded::bar_chart_png(mean_adv, 1100, 600));
+  save("fig11c_mean_step_length.png", render::loaded::bar_chart_png(mean_step, 1100, 600));
+  save("fig12a_time_per_step.png", render::loaded::line_chart_png(times, 1100, 600));
   return written;
 }
-#else
-std::vector<std::string> write_figures(const std::filesystem::path&, const std::vector<BenchRow>&,
-                                       const std::vector<BenchCell>&, const std::vector<int>&,
-                                       const std::vector<std::string>&) {
-  return {};
-}
-#endif
 
 io::json row_to_json(const BenchRow& r) {
   return {{"density", r.density}, {"map", r.map_index}, {"map_seed", r.map_seed}, {"method", r.method},

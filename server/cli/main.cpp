@@ -21,19 +21,16 @@ const Command kCommands[] = {
     {"methods", "methods [--json]", hexplan::cli::methods_command},
     {"params", "params [--json]", hexplan::cli::params_command},
     {"check", "check PLAN.json", hexplan::cli::check_command},
-#ifdef HEXPLAN_HAVE_RENDER
     {"render", "render --plan FILE [--view top|3d|gait|tree|sheet] [--step K] [--size WxH] --out FILE.png", hexplan::cli::render_command},
-#endif
-#ifdef HEXPLAN_HAVE_HTTP
     {"serve", "serve [--host 127.0.0.1] [--port 8080] [--maps-dir DIR]", hexplan::cli::serve_command},
-#endif
     {"bench", "bench [--densities 300,350,400] [--maps 20] [--seed S] [--methods a,b] [--jobs N] [--set name=value]... [--broken 2,5] [--out DIR]",
      hexplan::cli::bench_command},
 };
 
 void usage(std::FILE* to) {
-  std::fprintf(to, "hexplan: free fault-tolerant gait and MCTS footstep planning for hexapods\n\nusage:\n");
+  std::fprintf(to, "hexplan %s: free fault-tolerant gait and MCTS footstep planning for hexapods\n\nusage:\n", HEXPLAN_VERSION);
   for (const Command& c : kCommands) std::fprintf(to, "  hexplan %s\n", c.usage);
+  std::fprintf(to, "  hexplan --version\n");
 }
 
 }  // namespace
@@ -44,6 +41,10 @@ int main(int argc, char** argv) {
     return argc < 2 ? 2 : 0;
   }
   const std::string name = argv[1];
+  if (name == "--version") {
+    std::printf("hexplan %s\n", HEXPLAN_VERSION);  // CMake's project(VERSION)
+    return 0;
+  }
   hexplan::cli::Argv args(argv + 2, argv + argc);
   for (const Command& c : kCommands) {
     if (name != c.name) continue;

@@ -61,7 +61,8 @@ int serve_command(const Argv& argv) {
       }
     }
   });
-  std::printf("hexplan serve: %s  (user maps: %s; Ctrl-C stops)\n", server.url().c_str(), config.maps_dir.c_str());
+  // The line ./run and the README promise once the server listens.
+  std::printf("hexplan serve: ready at %s  (user maps: %s; Ctrl-C stops)\n", server.url().c_str(), config.maps_dir.c_str());
   std::fflush(stdout);
   server.run();
   done = true;

@@ -19,17 +19,9 @@ add_library(hexplan_http STATIC
   routes_runs.cpp
   static_files.cpp
   server.cpp
-  serve_command.cpp
 )
 target_include_directories(hexplan_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-# serve_command uses the CLI's option parser (hexplan_cli links this library back: a
-# cycle CMake allows between static libraries).
+# GET /api/runs/{id}/image.png draws through the renderer module (render/renderer.h).
 target_link_libraries(hexplan_http
-  PUBLIC hexplan_io PkgConfig::HTTPLIB Threads::Threads
-  PRIVATE hexplan_cli hexplan_warnings)
-
-# GET /api/runs/{id}/image.png, when the off-screen renderer is built.
-if(TARGET hexplan_render)
-  target_compile_definitions(hexplan_http PRIVATE HEXPLAN_HTTP_RENDER)
-  target_link_libraries(hexplan_http PRIVATE hexplan_render)
-endif()
+  PUBLIC hexplan_io hexplan_renderer PkgConfig::HTTPLIB Threads::Threads
+  PRIVATE hexplan_warnings)

@@ -2,9 +2,7 @@
 #include "http/server.h"
 #include "http/validation.h"
 
-#ifdef HEXPLAN_HTTP_RENDER
-#include "render/render.h"
-#endif
+#include "render/renderer.h"
 
 namespace hexplan::http {
 
@@ -19,7 +17,6 @@ bool flag(const httplib::Request& req, const char* name) {
   throw bad_request("must be 1, true, 0 or false", name);
 }
 
-#ifdef HEXPLAN_HTTP_RENDER
 int int_param(const httplib::Request& req, const char* name, int fallback, int lo, int hi) {
   if (!req.has_param(name)) return fallback;
   const std::string v = req.get_param_value(name);
@@ -30,7 +27,6 @@ int int_param(const httplib::Request& req, const char* name, int fallback, int l
     throw bad_request("must be a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", name);
   return n;
 }
-#endif
 
 // Pause and resume take no fields: an empty body or {}.
 void expect_no_fields(const httplib::Request& req, const Limits& limits) {
@@ -88,7 +84,6 @@ void add_run_routes(Context& ctx) {
     serve_events(req, res, ctx.runs.get(req.matches[1]), ctx.streams, ctx.http, ctx.limits);
   }));
 
-#ifdef HEXPLAN_HTTP_RENDER
   http.Get(R"(/api/runs/([^/]+)/image\.png)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const auto run = ctx.runs.get(req.matches[1]);
     const render::View view = render::parse_view(req.has_param("view") ? req.get_param_value("view") : "top");
@@ -102,12 +97,11 @@ void add_run_routes(Context& ctx) {
     const int step = req.has_param("step") ? int_param(req, "step", last, 0, last) : -1;
     if (view == render::View::Tree && tree.empty())
       throw conflict("run " + run->id() + " holds no search tree (a gait, or the tree was released)");
-    const std::string png = render::render_plan_png(plan, tree.empty() ? nullptr : &tree, view, step, w, h);
+    const std::string png = render::loaded::plan_png(plan, tree.empty() ? nullptr : &tree, view, step, w, h);
     res.status = 200;
     res.set_header("Cache-Control", "no-store");
     res.set_content(png, "image/png");
   }));
-#endif
 }
 
 }  // namespace hexplan::http

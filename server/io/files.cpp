@@ -4,19 +4,48 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 #include <unistd.h>
-
-#ifndef HEXPLAN_SOURCE_ROOT
-#define HEXPLAN_SOURCE_ROOT "."
-#endif
 
 namespace hexplan::io {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+bool holds_data(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir / "web", ec) && fs::is_directory(dir / "maps", ec) && fs::is_directory(dir / "assets", ec);
+}
+
+}  // namespace
+
+fs::path executable_dir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the running executable (/proc/self/exe): " + ec.message());
+  return exe.parent_path();
+}
+
+bool running_from_build_tree() {
+  const std::string build = fs::path(HEXPLAN_BUILD_ROOT).lexically_normal().string();
+  const std::string exe_dir = executable_dir().lexically_normal().string();
+  return exe_dir == build || exe_dir.rfind(build + "/", 0) == 0;
+}
+
 fs::path data_root() {
-  if (const char* env = std::getenv("HEXPLAN_ROOT"); env && *env) return env;
-  return HEXPLAN_SOURCE_ROOT;
+  if (const char* env = std::getenv("HEXPLAN_ROOT"); env && *env) {
+    if (!holds_data(env)) throw std::runtime_error(std::string("HEXPLAN_ROOT=") + env + " holds no web/, maps/ and assets/ folders");
+    return env;
+  }
+  std::vector<fs::path> places{(executable_dir() / HEXPLAN_DATA_FROM_BIN).lexically_normal()};
+  if (running_from_build_tree()) places.push_back(HEXPLAN_SOURCE_ROOT);
+  for (const fs::path& p : places)
+    if (holds_data(p)) return p;
+  std::string looked = "$HEXPLAN_ROOT (not set)";
+  for (const fs::path& p : places) looked += ", " + p.string();
+  throw std::runtime_error("no hexplan data (web/, maps/ and assets/ folders) found; looked in " + looked);
 }
 
 std::string read_file(const fs::path& path) {

@@ -10,9 +10,16 @@
 
 namespace hexplan::io {
 
-// The data root (holds assets/, maps/, web/): $HEXPLAN_ROOT, else the source tree the
-// binary was built from.
+// The data root (holds assets/, maps/, web/), the first of:
+//   1. $HEXPLAN_ROOT, when set (it must hold them);
+//   2. the installed layout: PREFIX/share/hexplan for PREFIX/bin/hexplan;
+//   3. for an executable inside the build tree, the source tree it was built from.
+// None holds them: std::runtime_error naming the places looked in.
 std::filesystem::path data_root();
+// The folder of the running executable (/proc/self/exe).
+std::filesystem::path executable_dir();
+// True when the running executable lies inside the build tree it was built in.
+bool running_from_build_tree();
 
 // Limit on files read: maps, plans and robots larger than this are refused.
 constexpr std::uintmax_t kMaxFileBytes = 64u << 20;

@@ -14,6 +14,3 @@ target_compile_definitions(http_tests PRIVATE HEXPLAN_BINARY="$<TARGET_FILE:hexp
 add_dependencies(http_tests hexplan)
 gtest_discover_tests(http_tests DISCOVERY_TIMEOUT 60
   PROPERTIES ENVIRONMENT "HEXPLAN_ROOT=${HEXPLAN_SOURCE_ROOT}" TIMEOUT 120)
-if(TARGET hexplan_render)
-  target_compile_definitions(http_tests PRIVATE HEXPLAN_TEST_RENDER)
-endif()

@@ -228,7 +228,6 @@ TEST(HttpRuns, ImageOfAFinishedRun) {
   const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}});
   wait_run_end(server.port(), id);
   const Reply r = get(server.port(), "/api/runs/" + id + "/image.png?view=gait&w=320&h=200");
-#ifdef HEXPLAN_TEST_RENDER
   ASSERT_EQ(r.status, 200) << r.body;
   EXPECT_EQ(r.header("Content-Type"), "image/png");
   EXPECT_EQ(r.body.substr(1, 3), "PNG");
@@ -237,9 +236,6 @@ TEST(HttpRuns, ImageOfAFinishedRun) {
   EXPECT_EQ(get(server.port(), "/api/runs/" + id + "/image.png?view=tree").status, 409) << "a gait has no tree";
   const std::string running = create_run(server.port(), long_run("step"));
   EXPECT_EQ(get(server.port(), "/api/runs/" + running + "/image.png").status, 409);
-#else
-  EXPECT_EQ(r.status, 404) << "the renderer is not built into this server";
-#endif
 }
 
 TEST(HttpMeta, HealthMethodsParams) {

@@ -10,7 +10,7 @@ add_executable(render_tests
   input_test.cpp
 )
 target_include_directories(render_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(render_tests PRIVATE hexplan_render hexplan_io GTest::gtest_main Threads::Threads hexplan_warnings)
+target_link_libraries(render_tests PRIVATE hexplan_render hexplan_cli hexplan_io GTest::gtest_main Threads::Threads hexplan_warnings)
 target_compile_definitions(render_tests PRIVATE
   HEXPLAN_SOURCE_ROOT="${HEXPLAN_SOURCE_ROOT}"
   HEXPLAN_RENDER_FAILURES="${CMAKE_BINARY_DIR}/render-failures")
