@@ -29,7 +29,7 @@ need_apt() {
   # a power cut during the install could then leave a package half-written.
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends \
     -o Dpkg::Options::=--force-unsafe-io "${missing[@]}" >/dev/null
-  echo "hexplan: installed ${#missing[@]} packages in $((SECONDS - start)) s" >&2
+  echo "hexplan: installed ${missing[*]} (and what they depend on) in $((SECONDS - start)) s" >&2
 }
 
 # The packages of the COMMAND:PACKAGE pairs whose command is missing.
