@@ -22,6 +22,7 @@ add_library(hexplan_cli STATIC
 )
 target_include_directories(hexplan_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexplan_cli PUBLIC hexplan_io hexplan_http hexplan_renderer Threads::Threads PRIVATE hexplan_warnings)
+target_precompile_headers(hexplan_cli PRIVATE <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>)
 
 add_executable(hexplan cli/main.cpp)
 target_compile_definitions(hexplan PRIVATE HEXPLAN_VERSION="${PROJECT_VERSION}")

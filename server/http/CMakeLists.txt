@@ -25,3 +25,6 @@ target_include_directories(hexplan_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(hexplan_http
   PUBLIC hexplan_io hexplan_renderer PkgConfig::HTTPLIB Threads::Threads
   PRIVATE hexplan_warnings)
+# Every file here parses Eigen, nlohmann-json and httplib: parse them once (Eigen first,
+# as httplib's <resolv.h> breaks Eigen included after it).
+target_precompile_headers(hexplan_http PRIVATE <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> <httplib.h>)

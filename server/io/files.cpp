@@ -29,7 +29,11 @@ fs::path executable_dir() {
 }
 
 bool running_from_build_tree() {
-  const std::string build = fs::path(HEXPLAN_BUILD_ROOT).lexically_normal().string();
+  // /proc/self/exe names the file with symbolic links resolved: so must the build root.
+  std::error_code ec;
+  fs::path root = fs::weakly_canonical(HEXPLAN_BUILD_ROOT, ec);
+  if (ec) root = HEXPLAN_BUILD_ROOT;
+  const std::string build = root.lexically_normal().string();
   const std::string exe_dir = executable_dir().lexically_normal().string();
   return exe_dir == build || exe_dir.rfind(build + "/", 0) == 0;
 }
