@@ -2,15 +2,36 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace hexplan {
 
 #define HEXPLAN_PARAM(field, unit, methods, help, lo, hi, integer)                                \
   ParamInfo {                                                                                     \
-    #field, unit, methods, help, static_cast<double>(Params{}.field), lo, hi, integer,            \
+    #field, unit, methods, help, static_cast<double>(preset_params(kDefaultPreset).field),        \
+        static_cast<double>(Params{}.field), lo, hi, integer,                                     \
         [](const Params& p) { return static_cast<double>(p.field); },                             \
         [](Params& p, double v) { p.field = static_cast<decltype(Params::field)>(v); }            \
   }
+
+const std::vector<std::string>& preset_names() {
+  static const std::vector<std::string> names = {"paper", "extended"};
+  return names;
+}
+
+Params preset_params(std::string_view name) {
+  Params p;  // the paper
+  if (name == "paper") return p;
+  if (name == "extended") {
+    p.preset = "extended";
+    p.sway_max_deg = 90;
+    p.sway_step_deg = 30;
+    p.replacement = 1;
+    p.fault_standing = 1;
+    return p;
+  }
+  throw std::invalid_argument("unknown preset \"" + std::string(name) + "\" (known: paper, extended)");
+}
 
 const std::vector<ParamInfo>& param_registry() {
   static const std::vector<ParamInfo> registry = {
@@ -36,6 +57,10 @@ const std::vector<ParamInfo>& param_registry() {
       HEXPLAN_PARAM(w_margin_exp, "", "sliding-mcts", "Score weight of the mean stability margin from the root to the node (ω_marginExp).", 0.0, 100.0, false),
       HEXPLAN_PARAM(w_dis_to_par, "", "sliding-mcts", "Score weight of the node's own step (ω_disToPar).", 0.0, 100.0, false),
       HEXPLAN_PARAM(threads, "count", "sliding-mcts", "Worker threads of Sliding-MCTS (root parallel); 1 is byte-deterministic.", 1, 64, true),
+      HEXPLAN_PARAM(sway_max_deg, "deg", "all", "Body sway: the largest heading of the body motion off the goal direction (0: straight to the goal, the paper).", 0.0, 90.0, false),
+      HEXPLAN_PARAM(sway_step_deg, "deg", "all", "Body sway: spacing of the heading set {0, +-step, +-2 step, ... up to sway_max_deg} (at most 13 headings).", 15.0, 90.0, false),
+      HEXPLAN_PARAM(replacement, "count", "free-gait, mcts methods", "1: re-placement moves (the body stays, swing legs land at footholds that score better); 0: the paper.", 0, 1, true),
+      HEXPLAN_PARAM(fault_standing, "count", "all", "1: a leg broken at step k stays down and carries load until the first transition that can lift it; 0: up from the start (the paper).", 0, 1, true),
   };
   return registry;
 }

@@ -1,7 +1,12 @@
 #pragma once
 // Every tunable of the planner in one flat value struct (defaults: the paper's Table III
-// and MODEL.md §9), with a registry of names, ranges, units and help that the command
+// and docs/model.md §10), with a registry of names, ranges, units and help that the command
 // line, the HTTP API and the browser all read.
+//
+// Two presets (docs/model.md §9): `paper`, the paper's model exactly (the struct's own
+// defaults, so `Params{}` is the paper), and `extended`, which adds body sway, re-placement
+// moves and faults that strike a standing robot. `hexplan plan`, the server and the UI start
+// from `extended`; `hexplan bench` and the tests that pin the paper start from `paper`.
 #include <string>
 #include <string_view>
 #include <vector>
@@ -9,7 +14,10 @@
 namespace hexplan {
 
 struct Params {
-  // Model (MODEL.md §5-§6)
+  // The preset these values started from ("paper" or "extended"); recorded in every plan
+  // file as params.preset. The numeric fields below are what the run actually used.
+  std::string preset = "paper";
+  // Model (docs/model.md §5-§6)
   double bm_min = 0.05;        // m, reserved stability margin BM_min
   double progress_eps = 0.01;  // m, a transition advancing less than this makes no progress
   // Free fault-tolerant gait, support-state choice (paper eq. 5)
@@ -36,14 +44,27 @@ struct Params {
   double w_margin_exp = 0.5;   // ω_marginExp
   double w_dis_to_par = 0.2;   // ω_disToPar
   int threads = 1;             // Sliding-MCTS worker threads (1: byte-deterministic)
+  // Extensions of the model (docs/model.md §7); all off in the paper preset.
+  double sway_max_deg = 0;     // deg, largest heading of the body motion off the goal direction
+  double sway_step_deg = 30;   // deg, spacing of the heading set {0, +-step, +-2 step, ...}
+  int replacement = 0;         // 1: re-placement moves (body stays, swing legs land better)
+  int fault_standing = 0;      // 1: a leg broken at step k stays down until it can be lifted
 };
+
+// The preset names, and the parameters of one ("paper" or "extended"). Throws
+// std::invalid_argument naming the preset and the known ones for any other name.
+const std::vector<std::string>& preset_names();
+Params preset_params(std::string_view name);
+// The preset the command line (plan, faults), the server and the UI start from.
+constexpr const char* kDefaultPreset = "extended";
 
 struct ParamInfo {
   const char* name;
   const char* unit;     // "m", "s", "" (dimensionless), "count"
   const char* methods;  // which methods read it: "all", "mcts", "sliding-mcts", ...
   const char* help;
-  double default_value;
+  double default_value;  // in the default (extended) preset
+  double paper_value;    // in the paper preset
   double min_value;
   double max_value;
   bool integer;

@@ -8,7 +8,7 @@
 namespace hexplan {
 
 namespace {
-// The exhaustive foothold search covers at most this many combinations (MODEL.md §7).
+// The exhaustive foothold search covers at most this many combinations (docs/model.md §6.3).
 constexpr long kExhaustiveCombinations = 64;
 // A COG this close to the reduced polygon's boundary counts as on it (m): a body that moved
 // exactly AA ends there, and rounding must not decide whether it may stand.
@@ -24,8 +24,16 @@ constexpr double kBoundDirections[16][2] = {
 }  // namespace
 
 TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params,
-                                 LegMask broken)
-    : robot_(robot), terrain_(terrain), params_(params), broken_(broken) {
+                                 const FaultSchedule& faults)
+    : robot_(robot), terrain_(terrain), params_(params), broken_(faults.at(0)), faults_(faults) {
+  // The heading set of body sway: 0 first, then +-k step up to sway_max_deg (ties in the
+  // heading rule keep the earlier one, so straight to the goal wins a tie).
+  headings_.push_back(0.0);
+  for (int k = 1; k * params_.sway_step_deg <= params_.sway_max_deg + 1e-9 && headings_.size() + 2 <= 16; ++k) {
+    const double a = k * params_.sway_step_deg * M_PI / 180.0;
+    headings_.push_back(a);
+    headings_.push_back(-a);
+  }
   const MapSpec& map = terrain.spec();
   yaw_ = map.start_yaw;
   start_ = map.start;
@@ -42,7 +50,7 @@ TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, con
     const auto& table = support_state_table();
     for (std::uint32_t k = 0; k < table.size(); ++k) {
       if (table[k] & ~ground) continue;
-      for (std::uint32_t j = 0; j < 3; ++j)
+      for (std::uint32_t j = 0; j < (params_.replacement ? 4u : 3u); ++j)  // 3: re-placement
         for (std::uint32_t c = 0; c < static_cast<std::uint32_t>(params_.footholds_per_action); ++c)
           slots_by_ground_[ground].push_back(k << 8 | j << 4 | c);
     }
@@ -63,8 +71,11 @@ TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, con
 HexState TransitionModel::start_state() const {
   HexState x;
   x.body = start_;
+  x.broken = broken_;
+  // A leg broken at the start is up from the start (the paper), or broken while the robot
+  // stands on all six (fault_standing: it stays down until it can be lifted, §7.3).
   for (int i = 0; i < kLegs; ++i)
-    x.foot[i] = has_leg(broken_, i) ? kNoFoothold : terrain_.start_pad()[i];
+    x.foot[i] = has_leg(broken_, i) && !params_.fault_standing ? kNoFoothold : terrain_.start_pad()[i];
   x.margin = support_margin(x, x.contact(), x.body);
   return x;
 }
@@ -111,7 +122,11 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
   // and no foot of s lies to its right; SM_s and AA_s follow without building hulls.
   constexpr double kOnLine = 1e-9;  // m
   std::array<std::array<double, kLegs>, kLegs> d, rate;
+  std::array<std::array<Vec2, kLegs>, kLegs> eu;  // unit edge directions (for sway)
   std::array<std::array<LegMask, kLegs>, kLegs> right{};
+  const bool sway = headings_.size() > 1;
+  HeadingKm hk;
+  if (sway) init_heading_km(x, md, km, hk);
   std::array<Vec2, kLegs> p;
   for (int i = 0; i < kLegs; ++i)
     if (has_leg(ground, i)) p[i] = terrain_.foothold(x.foot[i]);
@@ -125,6 +140,10 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
       d[j][i] = -d[i][j];
       rate[i][j] = cross(e, md) * inv_len;
       rate[j][i] = -rate[i][j];
+      if (sway) {
+        eu[i][j] = e * inv_len;
+        eu[j][i] = -eu[i][j];
+      }
       LegMask r = 0, l = 0;
       for (int k = 0; k < kLegs; ++k) {
         if (k == i || k == j || !has_leg(ground, k)) continue;
@@ -143,6 +162,9 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
     double aa = std::numeric_limits<double>::infinity();
     double ms = std::numeric_limits<double>::infinity();
     std::array<int, kLegs> ring;  // the support legs in leg order
+    std::array<double, 2 * kLegs * kLegs> ed;  // the polygon's edges, for the heading rule
+    std::array<Vec2, 2 * kLegs * kLegs> ee;
+    int ne = 0;
     int m = 0;
     for (int i = 0; i < kLegs; ++i)
       if (has_leg(s, i)) {
@@ -175,6 +197,10 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
           const int i = ring[k], j = ring[(k + 1) % m];
           sm = std::min(sm, d[i][j]);
           if (rate[i][j] < 0) aa = std::min(aa, (d[i][j] - bm) / -rate[i][j]);
+          if (sway) {
+            ed[ne] = d[i][j];
+            ee[ne++] = eu[i][j];
+          }
         }
       }
     }
@@ -186,14 +212,97 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
           if (j == i || !has_leg(s, j) || (right[i][j] & s)) continue;
           sm = std::min(sm, d[i][j]);
           if (rate[i][j] < 0) aa = std::min(aa, (d[i][j] - bm) / -rate[i][j]);
+          if (sway) {
+            ed[ne] = d[i][j];
+            ee[ne++] = eu[i][j];
+          }
         }
       }
     }
     if (!(sm >= bm - kMarginTolerance)) continue;
     ms = std::max(0.0, std::min(ms, aa));
-    if (loop_rule && s == x.support && ms < params_.progress_eps) continue;
-    out.push_back({s, ms, sm});
+    SupportOption o{s, ms, sm, md, 0.0};
+    if (sway) choose_heading(x, s, ed.data(), ee.data(), ne, hk, o);
+    if (loop_rule && s == x.support && o.max_step < params_.progress_eps) continue;
+    out.push_back(o);
   }
+  apply_fault_rule(x, out);
+}
+
+void TransitionModel::apply_fault_rule(const HexState& x, std::vector<SupportOption>& out) const {
+  const LegMask down = static_cast<LegMask>(x.broken & x.contact());
+  if (!down) return;
+  bool lift_all = false;
+  for (const SupportOption& o : out) lift_all = lift_all || !(o.support & down);
+  std::size_t n = 0;
+  for (const SupportOption& o : out)
+    if (lift_all ? !(o.support & down) : (o.support & down) == down) out[n++] = o;
+  out.resize(n);
+}
+
+void TransitionModel::init_heading_km(const HexState& x, const Vec2& md, const std::array<double, kLegs>& km0,
+                                      HeadingKm& hk) const {
+  (void)x;
+  for (std::size_t h = 0; h < headings_.size(); ++h) {
+    const double c = std::cos(headings_[h]), sn = std::sin(headings_[h]);
+    hk.dir[h] = h == 0 ? md : Vec2(c * md.x() - sn * md.y(), sn * md.x() + c * md.y());
+    hk.known[h] = 0;
+  }
+  hk.km[0] = km0;
+  hk.known[0] = kAllLegs;
+}
+
+double TransitionModel::heading_km(const HexState& x, HeadingKm& hk, int h, int leg) const {
+  if (!has_leg(hk.known[h], leg)) {
+    hk.km[h][leg] = x.foot[leg] == kNoFoothold
+                        ? 0.0
+                        : workspace(leg, x.body).exit_distance(terrain_.foothold(x.foot[leg]), -hk.dir[h]);
+    hk.known[h] |= leg_bit(leg);
+  }
+  return hk.km[h][leg];
+}
+
+void TransitionModel::choose_heading(const HexState& x, LegMask s, const double* d, const Vec2* e, int n_edges,
+                                     HeadingKm& hk, SupportOption& out) const {
+  // Rule (§7.1): the heading of largest  w_step * (advance toward the goal) + w_margin *
+  // (the COG's margin in the support polygon of s at the end of the full step MS_s(h)).
+  const double bm = params_.bm_min;
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::size_t h = 0; h < headings_.size(); ++h) {
+    const Vec2& u = hk.dir[h];
+    double ms = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(s, i)) ms = std::min(ms, heading_km(x, hk, static_cast<int>(h), i));
+    double aa = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n_edges; ++k) {
+      const double rate = cross(e[k], u);
+      if (rate < 0) aa = std::min(aa, (d[k] - bm) / -rate);
+    }
+    ms = std::max(0.0, std::min(ms, aa));
+    if (!std::isfinite(ms)) ms = 0;
+    double end_sm = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n_edges; ++k) end_sm = std::min(end_sm, d[k] + ms * cross(e[k], u));
+    const double j = params_.w_step * ms * std::cos(headings_[h]) + params_.w_margin * end_sm;
+    if (j > best + 1e-12) {
+      best = j;
+      out.dir = u;
+      out.heading = headings_[h];
+      out.max_step = ms;
+    }
+  }
+}
+
+void TransitionModel::choose_heading_hull(const HexState& x, LegMask s, const ConvexPolygon& hull, HeadingKm& hk,
+                                          SupportOption& out) const {
+  std::array<double, ConvexPolygon::kCapacity> d;
+  std::array<Vec2, ConvexPolygon::kCapacity> e;
+  const int n = hull.size();
+  for (int k = 0; k < n; ++k) {
+    const Vec2 edge = hull[(k + 1) % n] - hull[k];
+    e[k] = edge.normalized();
+    d[k] = cross(e[k], x.body - hull[k]);
+  }
+  choose_heading(x, s, d.data(), e.data(), n, hk, out);
 }
 
 void TransitionModel::feasible_supports_reference(const HexState& x, std::vector<SupportOption>& out,
@@ -217,9 +326,16 @@ void TransitionModel::feasible_supports_reference(const HexState& x, std::vector
     const double sm = stability_margin(hull, x.body);
     if (!(sm >= params_.bm_min - kMarginTolerance)) continue;
     ms = std::max(0.0, std::min(ms, advance_amount(hull, x.body, md, params_.bm_min)));
-    if (loop_rule && s == x.support && ms < params_.progress_eps) continue;
-    out.push_back({s, ms, sm});
+    SupportOption o{s, ms, sm, md, 0.0};
+    if (headings_.size() > 1) {
+      HeadingKm hk;
+      init_heading_km(x, md, km, hk);
+      choose_heading_hull(x, s, hull, hk, o);
+    }
+    if (loop_rule && s == x.support && o.max_step < params_.progress_eps) continue;
+    out.push_back(o);
   }
+  apply_fault_rule(x, out);
 }
 
 int TransitionModel::step_options(double max_step, std::array<double, 3>& steps) {
@@ -237,9 +353,12 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
                            std::vector<HexState>& out, bool fault_tolerant) const {
   const LegMask s = opt.support;
   HexState next;
-  next.body = x.body + step * motion_direction(x.body);
+  next.body = x.body + step * opt.dir;
   next.support = s;
   next.step = step;
+  next.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
+  next.broken = faults_.at(next.index);
+  next.replaced = step < params_.progress_eps;
   next.advance = (next.body - start_).dot(start_dir_);
   const Vec2 back = -motion_direction(next.body);
 
@@ -257,7 +376,7 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
       continue;
     }
     next.foot[i] = kNoFoothold;
-    if (has_leg(broken_, i)) continue;  // broken legs are held up for the whole run
+    if (has_leg(x.broken, i)) continue;  // a broken leg is lifted for good, never lands again
     const AnnularSector ws = workspace(i, next.body);
     scratch_ids_.clear();
     terrain_.query(ws, scratch_ids_);
@@ -400,7 +519,33 @@ void TransitionModel::successors(const HexState& x, std::vector<HexState>& out) 
       for (const HexState& y : landed)
         if (!is_null(x, y)) out.push_back(y);
     }
+    // A re-placement move (§7.2): the body stays, the swing legs land better. Not twice
+    // in a row; with MS_s < progress_eps the steps above already keep the body in place.
+    if (params_.replacement && !x.replaced && opt.max_step >= params_.progress_eps) {
+      landed.clear();
+      if (land(x, opt, 0.0, params_.footholds_per_action, landed))
+        for (const HexState& y : landed)
+          if (!is_null(x, y) && is_better_placement(x, y, opt.support)) out.push_back(y);
+    }
   }
+}
+
+double TransitionModel::foothold_score(const HexState& x, LegMask swing) const {
+  double km = 0;
+  int n = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(swing, i)) {
+      km += kinematic_margin(x, i);
+      ++n;
+    }
+  return params_.w_km * (n > 0 ? km / n : 0.0) + params_.w_sm * x.margin;
+}
+
+bool TransitionModel::is_better_placement(const HexState& x, const HexState& y, LegMask s) const {
+  const LegMask swing = static_cast<LegMask>(kAllLegs & ~s & ~x.broken);
+  if (!swing) return false;
+  if (y.contact() & ~x.contact() & swing) return true;  // a held-up leg lands
+  return foothold_score(y, swing) >= foothold_score(x, swing) + params_.progress_eps;
 }
 
 bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
@@ -444,7 +589,7 @@ bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
 }
 
 bool TransitionModel::evaluate_support(const HexState& x, LegMask s, const std::array<double, kLegs>& km,
-                                       const Vec2& md, bool loop_rule, SupportOption& out) const {
+                                       const Vec2& md, bool loop_rule, SupportOption& out, HeadingKm* hk) const {
   if (s & ~x.contact()) return false;
   const double bm = params_.bm_min;
   std::array<Vec2, kLegs> p;
@@ -457,6 +602,10 @@ bool TransitionModel::evaluate_support(const HexState& x, LegMask s, const std::
     }
   double sm = std::numeric_limits<double>::infinity();
   double aa = std::numeric_limits<double>::infinity();
+  std::array<double, kLegs> ed;  // the polygon's edges, for the heading rule
+  std::array<Vec2, kLegs> ee;
+  int ne = 0;
+  ConvexPolygon hull;
   bool general = !feet_in_angular_order_;
   if (!general) {
     bool inside = true;  // feet in leg order around the COG: every angular gap below pi
@@ -485,18 +634,27 @@ bool TransitionModel::evaluate_support(const HexState& x, LegMask s, const std::
         const double d = cross(e, x.body - p[k]) * inv_len, rate = cross(e, md) * inv_len;
         sm = std::min(sm, d);
         if (rate < 0) aa = std::min(aa, (d - bm) / -rate);
+        if (hk) {
+          ed[ne] = d;
+          ee[ne++] = e * inv_len;
+        }
       }
     }
   }
   if (general) {
-    const ConvexPolygon hull = convex_hull(p.data(), m);
+    hull = convex_hull(p.data(), m);
     sm = stability_margin(hull, x.body);
     aa = advance_amount(hull, x.body, md, bm);
   }
   if (!(sm >= bm - kMarginTolerance)) return false;
   ms = std::max(0.0, std::min(ms, aa));
-  if (loop_rule && s == x.support && ms < params_.progress_eps) return false;
-  out = {s, ms, sm};
+  SupportOption o{s, ms, sm, md, 0.0};
+  if (hk) {
+    if (general) choose_heading_hull(x, s, hull, *hk, o);
+    else choose_heading(x, s, ed.data(), ee.data(), ne, *hk, o);
+  }
+  if (loop_rule && s == x.support && o.max_step < params_.progress_eps) return false;
+  out = o;
   return true;
 }
 
@@ -511,6 +669,20 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
   std::array<double, kLegs> km;
   kinematic_margins(x, km);
   const Vec2 md = motion_direction(x.body);
+  if (x.broken & x.contact()) {
+    // Broken legs still down: the fault rule needs every support state, so draw from the
+    // whole action space (rare: only until those legs are lifted).
+    successors(x, scratch_states_);
+    if (scratch_states_.empty()) return false;
+    next = scratch_states_[rng.below(static_cast<std::uint32_t>(scratch_states_.size()))];
+    return true;
+  }
+  HeadingKm hk;
+  HeadingKm* sway = nullptr;
+  if (headings_.size() > 1) {
+    init_heading_km(x, md, km, hk);
+    sway = &hk;
+  }
   std::array<std::int8_t, kSupportStateCount> known{};  // 0 unknown, 1 feasible, -1 not
   std::array<SupportOption, kSupportStateCount> option;
   std::array<double, 3> steps;
@@ -519,11 +691,15 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
     const std::uint32_t pick = rng.below(static_cast<std::uint32_t>(slots.size()));
     const std::uint32_t slot = slots[pick];
     const std::uint32_t k = slot >> 8, j = (slot >> 4) & 0xF, combo = slot & 0xF;
-    if (!known[k]) known[k] = evaluate_support(x, table[k], km, md, true, option[k]) ? 1 : -1;
+    if (!known[k]) known[k] = evaluate_support(x, table[k], km, md, true, option[k], sway) ? 1 : -1;
     bool taken = false;
     if (known[k] > 0 && j < static_cast<std::uint32_t>(step_options(option[k].max_step, steps))) {
       landed.clear();
       taken = land(x, option[k], steps[j], per, landed) && combo < landed.size() && !is_null(x, landed[combo]);
+    } else if (known[k] > 0 && j == 3 && !x.replaced && option[k].max_step >= params_.progress_eps) {
+      landed.clear();  // a re-placement move (§7.2)
+      taken = land(x, option[k], 0.0, per, landed) && combo < landed.size() && !is_null(x, landed[combo]) &&
+              is_better_placement(x, landed[combo], table[k]);
     }
     if (taken) {
       next = landed[combo];
@@ -542,7 +718,7 @@ std::string TransitionModel::scheduled_step(const HexState& x, LegMask support, 
   std::array<double, kLegs> km;
   kinematic_margins(x, km);
   SupportOption opt;
-  if (!evaluate_support(x, support, km, motion_direction(x.body), /*loop_rule=*/false, opt)) {
+  if (!evaluate_support(x, support, km, motion_direction(x.body), /*loop_rule=*/false, opt, nullptr)) {
     std::ostringstream msg;
     msg << "support state " << support_state_string(support) << " leaves the COG a stability margin of "
         << support_margin(x, support, x.body) << " m < BM_min " << params_.bm_min << " m";

@@ -1,5 +1,5 @@
 #pragma once
-// The transition model Φ_k -> Φ_k+1 of MODEL.md §6, shared by every planner: feasible
+// The transition model Φ_k -> Φ_k+1 of docs/model.md §6-§7, shared by every planner: feasible
 // support states with their maximum step length MS_s, foothold choice, environmental
 // fault legs, null actions, and the three one-step policies built on them (the free
 // fault-tolerant gait, uniform random over the action space, and a scheduled support state
@@ -11,10 +11,35 @@
 #include "terrain/terrain.h"
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
 namespace hexplan {
+
+// When each leg breaks (docs/model.md §7.3): leg i is broken in state k and every later
+// state when step[i] <= k (the state after k transitions); kNever: it never breaks.
+struct FaultSchedule {
+  static constexpr int kNever = -1;
+  std::array<int, kLegs> step{kNever, kNever, kNever, kNever, kNever, kNever};
+
+  // Every leg of `legs` breaks at step k.
+  static FaultSchedule from_mask(LegMask legs, int k = 0) {
+    FaultSchedule f;
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(legs, i)) f.step[i] = k;
+    return f;
+  }
+  // Legs broken in state k.
+  LegMask at(int k) const {
+    LegMask m = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (step[i] != kNever && step[i] <= k) m |= leg_bit(i);
+    return m;
+  }
+  LegMask ever() const { return at(std::numeric_limits<int>::max()); }
+  bool operator==(const FaultSchedule& o) const { return step == o.step; }
+};
 
 // A robot state Φ. Feet on the ground stand on terrain footholds (by id); a leg held up
 // (broken, or an environmental fault leg) has kNoFoothold and a virtual foothold at its
@@ -26,6 +51,9 @@ struct HexState {
   double margin = 0;                     // m, SM of the COG over the feet on the ground
   std::array<FootholdId, kLegs> foot{};  // foothold per leg, or kNoFoothold
   LegMask support = 0;  // support state of the transition that reached this state (0: start)
+  LegMask broken = 0;   // legs broken in this state (FaultSchedule::at(index))
+  bool replaced = false;      // reached by a transition whose body moved < progress_eps
+  std::uint16_t index = 0;    // transitions from the start (saturates at 65535)
 
   LegMask contact() const {
     LegMask m = 0;
@@ -40,20 +68,30 @@ struct HexState {
 
 // A feasible support state s at a state, with MS_s (eq. 4) and SM_s (the COG's margin in
 // the support polygon of s before the move).
+// With body sway (docs/model.md §7.1) the body moves along `dir`, the heading chosen for s;
+// MS_s is the maximum step along it. Without sway dir = MD.
 struct SupportOption {
   LegMask support = 0;
   double max_step = 0;    // MS_s, m, >= 0
   double cog_margin = 0;  // SM_s, m, >= BM_min
+  Vec2 dir = Vec2::Zero();  // unit direction of the body motion, world frame
+  double heading = 0;       // rad, dir's angle from MD (positive: to the left)
 };
 
 class TransitionModel {
 public:
-  TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, LegMask broken);
+  TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, const FaultSchedule& faults);
+  // Legs broken at the start.
+  TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, LegMask broken)
+      : TransitionModel(robot, terrain, params, FaultSchedule::from_mask(broken)) {}
 
   const Robot& robot() const { return robot_; }
   const Terrain& terrain() const { return terrain_; }
   const Params& params() const { return params_; }
-  LegMask broken() const { return broken_; }
+  LegMask broken() const { return broken_; }  // legs broken at the start
+  const FaultSchedule& faults() const { return faults_; }
+  // The heading set of body sway, rad from MD: 0, +step, -step, +2 step, ... (docs/model.md §7.1).
+  const std::vector<double>& headings() const { return headings_; }
   double yaw() const { return yaw_; }
 
   HexState start_state() const;
@@ -68,7 +106,8 @@ public:
   // workspace (0 for a leg that is up).
   double kinematic_margin(const HexState& x, int leg) const;
 
-  // Feasible support states (§6.1) in Table I order. `loop_rule` drops the support state
+  // Feasible support states (§6.1) in Table I order, each with its heading (§7.1), after
+  // the broken-leg rule (§7.3). `loop_rule` drops the support state
   // that reached x unless it moves the body by >= progress_eps.
   void feasible_supports(const HexState& x, std::vector<SupportOption>& out, bool loop_rule = true) const;
   // The same, computed the plain way (a convex hull per support state): the reference the
@@ -103,6 +142,14 @@ public:
   // Why no support state is feasible at x (for the stuck reason at the start).
   std::string infeasibility_reason(const HexState& x) const;
 
+  // The foothold score of docs/model.md §6.3 for the legs `swing` at state x: ω_L · their
+  // mean KM along MD (0 for a leg that is up) + ω_M · SM(x).
+  double foothold_score(const HexState& x, LegMask swing) const;
+  // Whether y, reached from x by a transition with support state s whose body stays, is
+  // a re-placement move (docs/model.md §7.2): a held-up leg lands, or the foothold score
+  // of the swing legs improves by at least progress_eps.
+  bool is_better_placement(const HexState& x, const HexState& y, LegMask s) const;
+
 private:
   struct Candidate {
     FootholdId id;
@@ -110,15 +157,36 @@ private:
     double nominal;  // distance to the nominal foothold, m (tie-break)
   };
   void kinematic_margins(const HexState& x, std::array<double, kLegs>& km) const;
+  // KM of the ground feet along every heading (row h: heading headings_[h]), lazily.
+  struct HeadingKm {
+    std::array<std::array<double, kLegs>, 16> km;
+    std::array<Vec2, 16> dir;
+    std::array<std::uint8_t, 16> known{};  // bit i: km[h][i] computed
+  };
   // Feasibility, SM_s and MS_s of one support state (the rules of feasible_supports).
   bool evaluate_support(const HexState& x, LegMask s, const std::array<double, kLegs>& km, const Vec2& md,
-                        bool loop_rule, SupportOption& out) const;
+                        bool loop_rule, SupportOption& out, HeadingKm* hk) const;
+  void init_heading_km(const HexState& x, const Vec2& md, const std::array<double, kLegs>& km0, HeadingKm& hk) const;
+  double heading_km(const HexState& x, HeadingKm& hk, int h, int leg) const;
+  // Picks the heading of support state s (rule of §7.1) from its polygon's edges: the
+  // COG's signed distance d and the unit edge direction e of each. Sets dir, heading and
+  // max_step of `out` (its max_step holds MS_s along MD on entry).
+  void choose_heading(const HexState& x, LegMask s, const double* d, const Vec2* e, int n_edges,
+                      HeadingKm& hk, SupportOption& out) const;
+  // The same for a support polygon given as a hull (the general path).
+  void choose_heading_hull(const HexState& x, LegMask s, const ConvexPolygon& hull, HeadingKm& hk,
+                           SupportOption& out) const;
+  // The broken-leg rule (§7.3): the broken legs still on the ground are lifted together at
+  // the first transition that can lift them all; until then they are support legs.
+  void apply_fault_rule(const HexState& x, std::vector<SupportOption>& out) const;
   double support_margin(const HexState& x, LegMask legs, const Vec2& at) const;
 
   const Robot& robot_;
   const Terrain& terrain_;
   Params params_;
   LegMask broken_;
+  FaultSchedule faults_;
+  std::vector<double> headings_;
   double yaw_;
   Vec2 start_, goal_, start_dir_;
   double goal_distance_;

@@ -1,5 +1,5 @@
 #pragma once
-// The Plan value (MODEL.md §8): the state sequence Ψ and its metrics, everything needed to
+// The Plan value (docs/model.md §11): the state sequence Ψ and its metrics, everything needed to
 // replay, render and check it on its own.
 #include "core/params.h"
 #include "gait/transition.h"
@@ -62,7 +62,8 @@ struct Plan {
   Params params;
   RobotGeometry robot;
   MapSpec map;            // resolved: random points expanded
-  LegMask broken = 0;
+  LegMask broken = 0;     // legs broken at the start (step 0)
+  FaultSchedule faults;   // every fault with its step (the start ones included)
   std::vector<StateRecord> states;
   PlanResult result;
 };

@@ -68,7 +68,7 @@ struct PlanRun::Impl {
   Impl(const PlanRequest& rq, EventSink* sink_)
       : robot(rq.robot),
         terrain(rq.map, start_pad(robot, rq.map)),
-        model(robot, terrain, rq.params, rq.broken),
+        model(robot, terrain, rq.params, rq.schedule()),
         domain(model, rq.method == Method::FastMctsExpert ? RolloutPolicy::Expert : RolloutPolicy::Random),
         method(rq.method),
         sink(sink_) {
@@ -93,7 +93,7 @@ struct PlanRun::Impl {
           // Root parallel: one transition model (scratch buffers) and domain per thread.
           std::vector<const HexDomain*> domains{&domain};
           for (int t = 1; t < rq.params.threads; ++t) {
-            worker_models.push_back(std::make_unique<TransitionModel>(robot, terrain, rq.params, rq.broken));
+            worker_models.push_back(std::make_unique<TransitionModel>(robot, terrain, rq.params, rq.schedule()));
             worker_domains.push_back(std::make_unique<HexDomain>(*worker_models.back(), RolloutPolicy::Random));
             domains.push_back(worker_domains.back().get());
           }
@@ -289,7 +289,8 @@ Plan PlanRun::plan() const {
   plan.params = request_.params;
   plan.robot = request_.robot;
   plan.map = m.terrain.spec();
-  plan.broken = request_.broken;
+  plan.faults = request_.schedule();
+  plan.broken = plan.faults.at(0);
   const auto& states = m.committed();
   for (const HexState& s : states) plan.states.push_back(record(s));
   PlanResult& r = plan.result;

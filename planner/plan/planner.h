@@ -17,7 +17,15 @@ struct PlanRequest {
   Params params;
   Method method = Method::FreeGait;
   std::uint64_t seed = 1;
-  LegMask broken = 0;
+  LegMask broken = 0;     // legs broken at the start (step 0)
+  FaultSchedule faults;   // legs that break later, at their step (docs/model.md §7.3)
+  // Both together: the run's fault schedule (a leg in `broken` breaks at step 0).
+  FaultSchedule schedule() const {
+    FaultSchedule f = faults;
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(broken, i)) f.step[i] = 0;
+    return f;
+  }
 };
 
 struct RunProgress {

@@ -38,6 +38,18 @@ std::vector<Violation> check_plan(const Plan& plan) {
   const double bm_min = plan.params.bm_min;
   const bool periodic = plan.method == Method::Tripod || plan.method == Method::Wave;
   std::vector<FootholdId> ids;
+  const bool standing = plan.params.fault_standing != 0;
+  FaultSchedule faults = plan.faults;  // plan.broken: broken at step 0 (older plan values)
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(plan.broken, i) && faults.step[i] == FaultSchedule::kNever) faults.step[i] = 0;
+  const LegMask at_start = faults.at(0);
+  // The heading set of the body motion (§7.1), as the model builds it.
+  std::vector<double> headings{0.0};
+  if (!periodic)
+    for (int k = 1; k * plan.params.sway_step_deg <= plan.params.sway_max_deg + 1e-9 && headings.size() + 2 <= 16; ++k) {
+      headings.push_back(k * plan.params.sway_step_deg * M_PI / 180.0);
+      headings.push_back(-k * plan.params.sway_step_deg * M_PI / 180.0);
+    }
 
   auto ground_margin = [&](const StateRecord& s, LegMask legs, const Vec2& at) {
     std::array<Vec2, kLegs> pts;
@@ -54,7 +66,8 @@ std::vector<Violation> check_plan(const Plan& plan) {
     if (std::abs(s.yaw - yaw) > tol) fail(step, -1, "the body yaw changed (the model is planar)");
     for (int i = 0; i < kLegs; ++i) {
       const bool down = has_leg(s.contact, i);
-      if (has_leg(plan.broken, i) && down) fail(step, i, "broken leg is on the ground");
+      if (k == 0 && has_leg(at_start, i) && down && !standing)
+        fail(step, i, "leg broken at the start is on the ground (§7.3: up from the start without fault_standing)");
       if (has_leg(s.fault, i) == down) fail(step, i, down ? "leg is on the ground but marked faulty" : "leg is up but not marked faulty");
       if (down) {
         if (terrain.find(s.feet[i], tol) == kNoFoothold)
@@ -72,7 +85,7 @@ std::vector<Violation> check_plan(const Plan& plan) {
     }
     if (k == 0) {
       for (int i = 0; i < kLegs; ++i) {
-        if (has_leg(plan.broken, i)) continue;
+        if (has_leg(at_start, i) && !standing) continue;
         if (!has_leg(s.contact, i)) fail(0, i, "leg is not on the ground at the start");
         else if ((s.feet[i] - pad[i]).norm() > tol) fail(0, i, "foot is not at its nominal start foothold");
       }
@@ -98,8 +111,33 @@ std::vector<Violation> check_plan(const Plan& plan) {
     const Vec2 d = b.body - a.body;
     const Vec2 goal_dir = plan.map.goal - a.body;
     const Vec2 md = goal_dir.norm() > 1e-12 ? Vec2(goal_dir.normalized()) : Vec2(std::cos(yaw), std::sin(yaw));
-    if (std::abs(cross(md, d)) > tol || md.dot(d) < -tol)
-      fail(step, -1, "the body does not move along the motion direction towards the goal");
+    bool on_heading = false;  // a straight segment along one heading of the set (§6.2, §7.1)
+    for (double h : headings) {
+      const Vec2 u(std::cos(h) * md.x() - std::sin(h) * md.y(), std::sin(h) * md.x() + std::cos(h) * md.y());
+      on_heading = on_heading || (std::abs(cross(u, d)) <= tol && u.dot(d) >= -tol);
+    }
+    if (!on_heading)
+      fail(step, -1, headings.size() > 1 ? "the body does not move along a heading of the sway set around the goal direction (§7.1)"
+                                         : "the body does not move along the motion direction towards the goal (§6.2)");
+    // Broken legs (§7.3): a leg broken before the transition is a support leg or is lifted
+    // for good; the broken legs still down are lifted together at the first transition
+    // that can lift them all.
+    const LegMask broken_a = faults.at(step - 1);
+    const LegMask down_a = static_cast<LegMask>(broken_a & a.contact);
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(broken_a, i) && has_leg(b.contact, i) && !has_leg(s, i))
+        fail(step, i, "broken leg lands after its fault step (§7.3)");
+    if (down_a && (s & down_a)) {
+      if ((s & down_a) != down_a)
+        fail(step, -1, "the transition lifts only some of the broken legs still down (" + leg_list(down_a) + ", §7.3)");
+      const LegMask others = static_cast<LegMask>(a.contact & ~down_a);
+      for (LegMask c : support_state_table())
+        if (!(c & ~others) && ground_margin(a, c, a.body) >= bm_min - tol) {
+          fail(step, -1, "broken legs " + leg_list(down_a) + " stay down although support state " +
+                             support_state_string(c) + " could lift them (§7.3)");
+          break;
+        }
+    }
     if (std::abs(d.norm() - b.step) > tol)
       fail(step, -1, "step " + fmt(b.step) + " m differs from the body displacement " + fmt(d.norm()) + " m");
     for (int i = 0; i < kLegs; ++i) {
@@ -119,7 +157,7 @@ std::vector<Violation> check_plan(const Plan& plan) {
     }
     // A leg held up without being broken needs an empty (or fully occupied) workspace.
     for (int i = 0; i < kLegs; ++i) {
-      if (has_leg(b.contact, i) || has_leg(plan.broken, i)) continue;
+      if (has_leg(b.contact, i) || has_leg(broken_a, i)) continue;
       ids.clear();
       terrain.query(robot.workspace(i, b.body, yaw), ids);
       for (FootholdId id : ids) {

@@ -1,6 +1,8 @@
 #pragma once
-// Re-checks a plan, from this program or any other, against every invariant of MODEL.md §6,
-// using only what the plan holds (robot, map, parameters, broken legs, states).
+// Re-checks a plan, from this program or any other, against every invariant of
+// docs/model.md §6-§8 (the paper's model and the extended one: sway headings, re-placement,
+// faults with their step), using only what the plan holds (robot, map, parameters, faults,
+// states). Each message names the section it enforces.
 #include "plan/plan.h"
 
 #include <string>

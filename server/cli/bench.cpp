@@ -106,7 +106,7 @@ std::string format_duration(double s) {
 }  // namespace
 
 int bench_command(const Argv& argv) {
-  const Args args(argv, {"densities", "maps", "seed", "methods", "jobs", "set", "broken", "out", "run-time-limit"},
+  const Args args(argv, {"densities", "maps", "seed", "methods", "jobs", "preset", "set", "broken", "out", "run-time-limit"},
                   {"no-figures"});
   if (!args.positionals().empty()) throw io::InputError(args.positionals()[0], "unexpected argument");
   std::vector<int> densities;
@@ -136,6 +136,8 @@ int bench_command(const Argv& argv) {
   PlanRequest base;
   base.robot = io::load_robot("elspider");
   base.broken = io::broken_from_text(args.get("broken"));
+  // The paper's experiment by default, so its figures stay reproducible (docs/model.md §9).
+  base.params = io::preset_from_text(args.get("preset", "paper"));
   apply_sets(base.params, args.all("set"));
   if (base.params.time_limit_s == 0 || base.params.time_limit_s > run_limit) base.params.time_limit_s = run_limit;
   const std::filesystem::path out = args.get("out", "out");

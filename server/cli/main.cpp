@@ -15,7 +15,7 @@ struct Command {
 };
 
 const Command kCommands[] = {
-    {"plan", "plan --map NAME|PATH --method M [--seed N] [--broken 2,5] [--set name=value]... [--robot NAME|PATH] [--tree] [--out FILE]",
+    {"plan", "plan --map NAME|PATH --method M [--seed N] [--preset extended|paper] [--broken 2,5] [--fault LEG[@STEP]]... [--set name=value]... [--robot NAME|PATH] [--tree] [--out FILE]",
      hexplan::cli::plan_command},
     {"map", "map random --count N --seed S [--name NAME] [--out FILE]", hexplan::cli::map_command},
     {"methods", "methods [--json]", hexplan::cli::methods_command},
@@ -27,7 +27,7 @@ const Command kCommands[] = {
 #ifdef HEXPLAN_HAVE_HTTP
     {"serve", "serve [--host 127.0.0.1] [--port 8080] [--maps-dir DIR]", hexplan::cli::serve_command},
 #endif
-    {"bench", "bench [--densities 300,350,400] [--maps 20] [--seed S] [--methods a,b] [--jobs N] [--set name=value]... [--broken 2,5] [--out DIR]",
+    {"bench", "bench [--densities 300,350,400] [--maps 20] [--seed S] [--methods a,b] [--jobs N] [--preset paper|extended] [--set name=value]... [--broken 2,5] [--out DIR]",
      hexplan::cli::bench_command},
 };
 

@@ -35,7 +35,7 @@ std::string summary(const Plan& p) {
 }  // namespace
 
 int plan_command(const Argv& argv) {
-  const Args args(argv, {"map", "method", "seed", "broken", "set", "out", "robot"}, {"tree"});
+  const Args args(argv, {"map", "method", "seed", "broken", "fault", "preset", "set", "out", "robot"}, {"tree"});
   if (!args.positionals().empty()) throw io::InputError(args.positionals()[0], "unexpected argument");
   if (!args.has("map")) throw io::InputError("--map", "is required (a built-in map name or a path)");
   if (!args.has("method")) throw io::InputError("--method", "is required (see `hexplan methods`)");
@@ -47,6 +47,9 @@ int plan_command(const Argv& argv) {
   rq.robot = io::load_robot(args.get("robot", "elspider"));
   rq.seed = args.get_seed("seed", 1);
   rq.broken = io::broken_from_text(args.get("broken"));
+  rq.faults = io::faults_from_text(args.all("fault"), "--fault", FaultSchedule::from_mask(rq.broken));
+  rq.broken = 0;  // now part of rq.faults (step 0)
+  rq.params = io::preset_from_text(args.get("preset", kDefaultPreset));
   apply_sets(rq.params, args.all("set"));
   PlanRun run(rq);
   run.run_to_end();
@@ -111,7 +114,7 @@ int check_command(const Argv& argv) {
   }
   const int transitions = static_cast<int>(plan.states.size()) - 1;
   if (violations.empty()) {
-    std::printf("valid: %zu states, %d transitions satisfy every invariant of MODEL.md §6\n", plan.states.size(),
+    std::printf("valid: %zu states, %d transitions satisfy every invariant of docs/model.md §6-§8\n", plan.states.size(),
                 std::max(transitions, 0));
     return 0;
   }

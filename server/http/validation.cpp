@@ -198,7 +198,7 @@ std::uint64_t seed_value(const json& j, const std::string& field) {
 
 RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& limits) {
   expect_object(body, "");
-  only_fields(body, "", {"map", "method", "params", "broken_legs", "seed", "mode"});
+  only_fields(body, "", {"map", "method", "params", "broken_legs", "faults", "seed", "mode"});
   RunSpec spec;
   PlanRequest& rq = spec.request;
 
@@ -229,8 +229,9 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
   }
   rq.robot = io::load_robot("elspider");
 
+  rq.params = preset_params(kDefaultPreset);  // the extended model unless params.preset says otherwise
   it = body.find("params");
-  if (it != body.end()) rq.params = io::params_from_json(*it, Params{}, "params");
+  if (it != body.end()) rq.params = io::params_from_json(*it, rq.params, "params");
   if (rq.params.max_nodes > limits.max_nodes)
     throw invalid_field("params.max_nodes", "the server allows at most " + std::to_string(limits.max_nodes) + " nodes per run");
   if (rq.params.time_limit_s > limits.max_time_s)
@@ -243,8 +244,13 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
 
   it = body.find("broken_legs");
   if (it != body.end()) rq.broken = io::broken_from_json(*it, "broken_legs");
+  it = body.find("faults");  // [{"leg": 3, "step": 12}]: legs that break mid-walk (docs/model.md §7.3)
+  if (it != body.end()) {
+    rq.faults = io::faults_from_json(*it, "faults", FaultSchedule::from_mask(rq.broken));
+    rq.broken = 0;
+  }
   int broken = 0;
-  for (int i = 0; i < kLegs; ++i) broken += has_leg(rq.broken, i) ? 1 : 0;
+  for (int i = 0; i < kLegs; ++i) broken += has_leg(rq.schedule().ever(), i) ? 1 : 0;
   if (broken == kLegs) throw unprocessable("broken_legs", "all six legs are broken: the robot cannot stand or walk");
   if (kLegs - broken < 3)
     throw unprocessable("broken_legs", "only " + std::to_string(kLegs - broken) +

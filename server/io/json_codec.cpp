@@ -1,6 +1,7 @@
 #include "io/json_codec.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -258,10 +259,18 @@ json robot_to_json(const RobotGeometry& g) {
           {"swing_clearance", g.swing_clearance}};
 }
 
+Params preset_from_text(const std::string& name, const std::string& field) {
+  for (const std::string& p : preset_names())
+    if (name == p) return preset_params(p);
+  throw InputError(field, "unknown preset \"" + name + "\" (known: paper, extended)");
+}
+
 Params params_from_json(const json& j, Params base, const std::string& field) {
   if (j.is_null()) return base;
   expect_object(j, field);
+  if (auto it = j.find("preset"); it != j.end()) base = preset_from_text(string(*it, at(field, "preset"), 40), at(field, "preset"));
   for (auto it = j.begin(); it != j.end(); ++it) {
+    if (it.key() == "preset") continue;
     const std::string f = at(field, it.key());
     if (!find_param(it.key())) throw InputError(f, "is not a known parameter (see GET /api/params)");
     if (!it->is_number()) throw InputError(f, "must be a number");
@@ -273,6 +282,7 @@ Params params_from_json(const json& j, Params base, const std::string& field) {
 
 json params_to_json(const Params& p) {
   json j = json::object();
+  j["preset"] = p.preset;
   for (const ParamInfo& info : param_registry()) {
     const double v = info.get(p);
     if (info.integer) j[info.name] = static_cast<std::int64_t>(v);
@@ -286,6 +296,7 @@ json param_registry_json() {
   for (const ParamInfo& p : param_registry())
     arr.push_back({{"name", p.name},
                    {"default", p.default_value},
+                   {"paper", p.paper_value},
                    {"min", p.min_value},
                    {"max", p.max_value},
                    {"integer", p.integer},
@@ -328,6 +339,56 @@ LegMask broken_from_text(const std::string& text, const std::string& field) {
     m |= leg_bit(leg);
   }
   return m;
+}
+
+namespace {
+void add_fault(FaultSchedule& f, std::int64_t leg, std::int64_t step, const std::string& field) {
+  if (f.step[static_cast<std::size_t>(leg - 1)] != FaultSchedule::kNever)
+    throw InputError(field, "leg " + std::to_string(leg) + " is listed twice");
+  f.step[static_cast<std::size_t>(leg - 1)] = static_cast<int>(step);
+}
+}  // namespace
+
+FaultSchedule faults_from_json(const json& j, const std::string& field, FaultSchedule base) {
+  if (j.is_null()) return base;
+  if (!j.is_array()) throw InputError(field, "must be an array of {\"leg\": 1-6, \"step\": k}");
+  if (j.size() > kLegs) throw InputError(field, "lists more than six faults");
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const std::string f = at(field, i);
+    expect_object(j[i], f);
+    for (auto it = j[i].begin(); it != j[i].end(); ++it)
+      if (it.key() != "leg" && it.key() != "step") throw InputError(at(f, it.key()), "is not a field of a fault (leg, step)");
+    const auto leg = integer(require(j[i], f, "leg"), at(f, "leg"), 1, 6);
+    const auto step = j[i].contains("step") ? integer(j[i]["step"], at(f, "step"), 0, 10000) : 0;
+    add_fault(base, leg, step, f);
+  }
+  return base;
+}
+
+FaultSchedule faults_from_text(const std::vector<std::string>& items, const std::string& field, FaultSchedule base) {
+  for (const std::string& item : items) {
+    const auto atpos = item.find('@');
+    const std::string leg_text = item.substr(0, atpos);
+    if (leg_text.size() != 1 || leg_text[0] < '1' || leg_text[0] > '6')
+      throw InputError(field, "expects LEG or LEG@STEP with a leg 1-6, got \"" + item + "\"");
+    long step = 0;
+    if (atpos != std::string::npos) {
+      const std::string st = item.substr(atpos + 1);
+      char* end = nullptr;
+      step = st.empty() ? -1 : std::strtol(st.c_str(), &end, 10);
+      if (st.empty() || *end != '\0' || step < 0 || step > 10000)
+        throw InputError(field, "expects LEG@STEP with a step 0-10000, got \"" + item + "\"");
+    }
+    add_fault(base, leg_text[0] - '0', step, field);
+  }
+  return base;
+}
+
+json faults_to_json(const FaultSchedule& faults) {
+  json arr = json::array();
+  for (int i = 0; i < kLegs; ++i)
+    if (faults.step[i] != FaultSchedule::kNever) arr.push_back({{"leg", i + 1}, {"step", faults.step[i]}});
+  return arr;
 }
 
 json broken_to_json(LegMask broken) {
@@ -378,6 +439,7 @@ json plan_to_json(const Plan& plan) {
           {"robot", robot_to_json(plan.robot)},
           {"map", map_to_json(plan.map)},
           {"broken_legs", broken_to_json(plan.broken)},
+          {"faults", faults_to_json(plan.faults)},
           {"result", result_to_json(plan.result)},
           {"states", states}};
 }
@@ -410,6 +472,14 @@ Plan plan_from_json(const json& j) {
   p.map = map_from_json(require(j, "", "map"), "map");
   expand_random(p.map);
   if (auto it = j.find("broken_legs"); it != j.end()) p.broken = broken_from_json(*it, "broken_legs");
+  if (auto it = j.find("faults"); it != j.end()) {
+    p.faults = faults_from_json(*it, "faults");
+    if ((p.faults.at(0) | p.broken) != p.faults.at(0))
+      throw InputError("broken_legs", "lists a leg that faults does not break at step 0");
+  } else {
+    p.faults = FaultSchedule::from_mask(p.broken);
+  }
+  p.broken = p.faults.at(0);
   if (auto it = j.find("result"); it != j.end() && it->is_object()) {
     const json& r = *it;
     if (auto s = r.find("status"); s != r.end() && s->is_string()) {

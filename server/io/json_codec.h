@@ -42,8 +42,12 @@ json map_to_json(const MapSpec& map);
 RobotGeometry robot_from_json(const json& j, const std::string& field = "robot");
 json robot_to_json(const RobotGeometry& robot);
 
-// Overrides `base` with the object's name -> number pairs (every name must be known).
+// Overrides `base` with the object's name -> number pairs (every name must be known). A
+// "preset" key ("paper" or "extended") replaces `base` by that preset first, whatever its
+// position in the object; the numbers then override the preset.
 Params params_from_json(const json& j, Params base = {}, const std::string& field = "params");
+// The preset named on the command line (--preset), InputError naming the known ones.
+Params preset_from_text(const std::string& name, const std::string& field = "--preset");
 json params_to_json(const Params& params);
 json param_registry_json();
 json method_registry_json();
@@ -52,6 +56,14 @@ json method_registry_json();
 LegMask broken_from_json(const json& j, const std::string& field = "broken_legs");
 LegMask broken_from_text(const std::string& text, const std::string& field = "--broken");
 json broken_to_json(LegMask broken);
+
+// Faults with their step (docs/model.md §7.3): a JSON array of {"leg": 1-6, "step": k >= 0},
+// or command-line items "3" (at the start) and "3@12" (at step 12). A leg listed twice is
+// an error. Merged into `base` (whose legs must not be listed again).
+FaultSchedule faults_from_json(const json& j, const std::string& field = "faults", FaultSchedule base = {});
+FaultSchedule faults_from_text(const std::vector<std::string>& items, const std::string& field = "--fault",
+                               FaultSchedule base = {});
+json faults_to_json(const FaultSchedule& faults);
 
 json state_to_json(const StateRecord& s);
 json result_to_json(const PlanResult& r);
