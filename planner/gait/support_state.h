@@ -1,5 +1,5 @@
 #pragma once
-// Support states (MODEL.md §4, paper Table I): 6 bits, one per leg, 1 = support during the
+// Support states (docs/model.md §4, paper Table I): 6 bits, one per leg, 1 = support during the
 // coming transition, 0 = swing. Bit i of a LegMask is leg L(i+1).
 #include <array>
 #include <cstdint>

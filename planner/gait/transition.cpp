@@ -50,7 +50,7 @@ TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, con
     const auto& table = support_state_table();
     for (std::uint32_t k = 0; k < table.size(); ++k) {
       if (table[k] & ~ground) continue;
-      for (std::uint32_t j = 0; j < (params_.replacement ? 4u : 3u); ++j)  // 3: re-placement
+      for (std::uint32_t j = 0; j < 3; ++j)
         for (std::uint32_t c = 0; c < static_cast<std::uint32_t>(params_.footholds_per_action); ++c)
           slots_by_ground_[ground].push_back(k << 8 | j << 4 | c);
     }
@@ -221,7 +221,7 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
     }
     if (!(sm >= bm - kMarginTolerance)) continue;
     ms = std::max(0.0, std::min(ms, aa));
-    SupportOption o{s, ms, sm, md, 0.0};
+    SupportOption o{s, ms, sm, md, 0.0, -std::numeric_limits<double>::infinity()};
     if (sway) choose_heading(x, s, ed.data(), ee.data(), ne, hk, o);
     if (loop_rule && s == x.support && o.max_step < params_.progress_eps) continue;
     out.push_back(o);
@@ -248,6 +248,7 @@ void TransitionModel::init_heading_km(const HexState& x, const Vec2& md, const s
     hk.dir[h] = h == 0 ? md : Vec2(c * md.x() - sn * md.y(), sn * md.x() + c * md.y());
     hk.known[h] = 0;
   }
+  for (auto& e : hk.next) e.known = false;
   hk.km[0] = km0;
   hk.known[0] = kAllLegs;
 }
@@ -265,10 +266,54 @@ double TransitionModel::heading_km(const HexState& x, HeadingKm& hk, int h, int 
 void TransitionModel::choose_heading(const HexState& x, LegMask s, const double* d, const Vec2* e, int n_edges,
                                      HeadingKm& hk, SupportOption& out) const {
   // Rule (§7.1): the heading of largest  w_step * (advance toward the goal) + w_margin *
-  // (the COG's margin in the support polygon of s at the end of the full step MS_s(h)).
+  // (the COG's margin, at the end of the full step MS_s(h), in the polygon of s without its
+  // most restricted leg: the leg of least KM, which the next transition will have to lift).
   const double bm = params_.bm_min;
+  int restricted = -1;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(s, i) && (restricted < 0 || hk.km[0][i] < hk.km[0][restricted])) restricted = i;
+  auto& next = hk.next[restricted];  // the working feet on the ground without that leg
+  if (!next.known) {
+    next.known = true;
+    std::array<Vec2, kLegs> pts;
+    int n = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (x.foot[i] != kNoFoothold && !has_leg(x.broken, i) && i != restricted) pts[n++] = terrain_.foothold(x.foot[i]);
+    const ConvexPolygon hull = convex_hull(pts.data(), n);
+    for (int k = 0; k < hull.size() && hull.size() >= 3; ++k) {
+      const Vec2 edge = hull[(k + 1) % hull.size()] - hull[k];
+      next.e[next.n] = edge / edge.norm();
+      next.d[next.n] = cross(next.e[next.n], x.body - hull[k]);
+      ++next.n;
+    }
+  }
+  const int n_next = next.n;
+  const auto& nd = next.d;
+  const auto& ne_dir = next.e;
+  // The cheap pre-filter: besides straight to the goal, only the heading of the set nearest
+  // to the inward normal of the binding edge (least COG distance) of that polygon, or of
+  // the polygon of s when the other feet bound no region: the direction in which the
+  // margin grows fastest.
+  const double* bd = n_next >= 3 ? nd.data() : d;
+  const Vec2* be = n_next >= 3 ? ne_dir.data() : e;
+  const int bn = n_next >= 3 ? n_next : n_edges;
+  int binding = -1;
+  for (int k = 0; k < bn; ++k)
+    if (binding < 0 || bd[k] < bd[binding]) binding = k;
+  std::array<int, 2> cand{0, 0};
+  int n_cand = 1;
+  if (binding >= 0) {
+    const Vec2 inward(-be[binding].y(), be[binding].x());
+    const Vec2& md = hk.dir[0];
+    const double phi = std::atan2(cross(md, inward), md.dot(inward));
+    int nearest = 0;
+    for (std::size_t h = 1; h < headings_.size(); ++h)
+      if (std::abs(headings_[h] - phi) < std::abs(headings_[nearest] - phi) - 1e-12) nearest = static_cast<int>(h);
+    if (nearest != 0) cand[n_cand++] = nearest;
+  }
   double best = -std::numeric_limits<double>::infinity();
-  for (std::size_t h = 0; h < headings_.size(); ++h) {
+  for (int c = 0; c < n_cand; ++c) {
+    const std::size_t h = static_cast<std::size_t>(cand[c]);
     const Vec2& u = hk.dir[h];
     double ms = std::numeric_limits<double>::infinity();
     for (int i = 0; i < kLegs; ++i)
@@ -281,13 +326,18 @@ void TransitionModel::choose_heading(const HexState& x, LegMask s, const double*
     ms = std::max(0.0, std::min(ms, aa));
     if (!std::isfinite(ms)) ms = 0;
     double end_sm = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < n_edges; ++k) end_sm = std::min(end_sm, d[k] + ms * cross(e[k], u));
+    if (n_next >= 3) {
+      for (int k = 0; k < n_next; ++k) end_sm = std::min(end_sm, nd[k] + ms * cross(ne_dir[k], u));
+    } else {
+      for (int k = 0; k < n_edges; ++k) end_sm = std::min(end_sm, d[k] + ms * cross(e[k], u));
+    }
     const double j = params_.w_step * ms * std::cos(headings_[h]) + params_.w_margin * end_sm;
     if (j > best + 1e-12) {
       best = j;
       out.dir = u;
       out.heading = headings_[h];
       out.max_step = ms;
+      out.next_margin = end_sm;
     }
   }
 }
@@ -326,7 +376,7 @@ void TransitionModel::feasible_supports_reference(const HexState& x, std::vector
     const double sm = stability_margin(hull, x.body);
     if (!(sm >= params_.bm_min - kMarginTolerance)) continue;
     ms = std::max(0.0, std::min(ms, advance_amount(hull, x.body, md, params_.bm_min)));
-    SupportOption o{s, ms, sm, md, 0.0};
+    SupportOption o{s, ms, sm, md, 0.0, -std::numeric_limits<double>::infinity()};
     if (headings_.size() > 1) {
       HeadingKm hk;
       init_heading_km(x, md, km, hk);
@@ -561,9 +611,11 @@ bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
   // Rule 1: the best of the support states that move the body (0.7 MS + 0.3 SM).
   std::array<int, kSupportStateCount> order;
   int n = 0;
+  // With sway the step counts by its advance toward the goal, MS_s cos(heading) (§7.1).
+  auto advance = [&](int k) { return options[k].heading == 0 ? options[k].max_step : options[k].max_step * std::cos(options[k].heading); };
   for (int k = 0; k < static_cast<int>(options.size()); ++k)
-    if (options[k].max_step >= params_.progress_eps) order[n++] = k;
-  auto f = [&](int k) { return params_.w_step * options[k].max_step + params_.w_margin * options[k].cog_margin; };
+    if (advance(k) >= params_.progress_eps) order[n++] = k;
+  auto f = [&](int k) { return params_.w_step * advance(k) + params_.w_margin * options[k].cog_margin; };
   std::stable_sort(order.begin(), order.begin() + n, [&](int a, int b) { return f(a) > f(b); });
   for (int j = 0; j < n; ++j)
     if (try_option(options[order[j]])) return true;
@@ -582,6 +634,20 @@ bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
       if (!has_leg(options[k].support, legs[j])) order[n++] = k;
     std::stable_sort(order.begin(), order.begin() + n,
                      [&](int a, int b) { return options[a].cog_margin > options[b].cog_margin; });
+    for (int k = 0; k < n; ++k)
+      if (try_option(options[order[k]])) return true;
+    if (headings_.size() < 2) continue;
+    // With sway (§7.1, rule 3): the leg cannot be lifted; shift the COG into the polygon
+    // of the other feet on the ground, by the support state whose heading gets it deepest
+    // in (its most restricted leg is this one), when that improves on the margin now.
+    const double now = support_margin(x, static_cast<LegMask>(x.contact() & ~leg_bit(legs[j])), x.body);
+    n = 0;
+    for (int k = 0; k < static_cast<int>(options.size()); ++k)
+      if (has_leg(options[k].support, legs[j]) && options[k].max_step >= params_.progress_eps &&
+          options[k].next_margin > now + params_.progress_eps)
+        order[n++] = k;
+    std::stable_sort(order.begin(), order.begin() + n,
+                     [&](int a, int b) { return options[a].next_margin > options[b].next_margin; });
     for (int k = 0; k < n; ++k)
       if (try_option(options[order[k]])) return true;
   }
@@ -648,7 +714,7 @@ bool TransitionModel::evaluate_support(const HexState& x, LegMask s, const std::
   }
   if (!(sm >= bm - kMarginTolerance)) return false;
   ms = std::max(0.0, std::min(ms, aa));
-  SupportOption o{s, ms, sm, md, 0.0};
+  SupportOption o{s, ms, sm, md, 0.0, -std::numeric_limits<double>::infinity()};
   if (hk) {
     if (general) choose_heading_hull(x, s, hull, *hk, o);
     else choose_heading(x, s, ed.data(), ee.data(), ne, *hk, o);
@@ -696,10 +762,6 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
     if (known[k] > 0 && j < static_cast<std::uint32_t>(step_options(option[k].max_step, steps))) {
       landed.clear();
       taken = land(x, option[k], steps[j], per, landed) && combo < landed.size() && !is_null(x, landed[combo]);
-    } else if (known[k] > 0 && j == 3 && !x.replaced && option[k].max_step >= params_.progress_eps) {
-      landed.clear();  // a re-placement move (§7.2)
-      taken = land(x, option[k], 0.0, per, landed) && combo < landed.size() && !is_null(x, landed[combo]) &&
-              is_better_placement(x, landed[combo], table[k]);
     }
     if (taken) {
       next = landed[combo];

@@ -76,6 +76,9 @@ struct SupportOption {
   double cog_margin = 0;  // SM_s, m, >= BM_min
   Vec2 dir = Vec2::Zero();  // unit direction of the body motion, world frame
   double heading = 0;       // rad, dir's angle from MD (positive: to the left)
+  // With sway: the COG's margin after the full step in the polygon of s without its most
+  // restricted leg (§7.1); -infinity without sway.
+  double next_margin = -std::numeric_limits<double>::infinity();
 };
 
 class TransitionModel {
@@ -126,13 +129,15 @@ public:
   // changes no contact (§6.5).
   bool is_null(const HexState& from, const HexState& to) const;
 
-  // The MCTS action space (§7): every feasible s, l in step_options(MS_s), the chosen
+  // The MCTS action space (docs/model.md §8.4; with re-placement moves, §7.2): every feasible s, l in step_options(MS_s), the chosen
   // foothold combinations, null actions removed; deterministic order.
   void successors(const HexState& x, std::vector<HexState>& out) const;
   // One step of the free fault-tolerant gait (the expert). False when no non-null
   // feasible action exists.
   bool expert_step(const HexState& x, HexState& next) const;
-  // One step chosen uniformly at random from the action space, without building it.
+  // One step chosen uniformly at random from the action space, without building it. The
+  // re-placement moves of §7.2 are tree actions only: a rollout draws among the body moves
+  // (and the paper's MS_s = 0 steps), which keeps a rollout step as cheap as the paper's.
   bool random_step(const HexState& x, Rng& rng, HexState& next) const;
 
   // One step of a periodic gait with the given support state: l = MS_s, the expert's
@@ -162,6 +167,15 @@ private:
     std::array<std::array<double, kLegs>, 16> km;
     std::array<Vec2, 16> dir;
     std::array<std::uint8_t, 16> known{};  // bit i: km[h][i] computed
+    // Per leg L, lazily: the edges (COG distance, unit direction) of the polygon of the
+    // working feet on the ground without L (§7.1).
+    struct Edges {
+      bool known = false;
+      int n = 0;
+      std::array<double, kLegs> d;
+      std::array<Vec2, kLegs> e;
+    };
+    std::array<Edges, kLegs> next;
   };
   // Feasibility, SM_s and MS_s of one support state (the rules of feasible_supports).
   bool evaluate_support(const HexState& x, LegMask s, const std::array<double, kLegs>& km, const Vec2& md,

@@ -1,5 +1,5 @@
 #pragma once
-// Convex support polygons and the stability quantities of MODEL.md §5.
+// Convex support polygons and the stability quantities of docs/model.md §5.
 // Units: metres. Polygons are convex, counter-clockwise, without repeated or collinear
 // vertices. A support polygon has at most six vertices (one per leg); the fixed capacity
 // keeps the hot path free of allocation.

@@ -1,5 +1,5 @@
 #pragma once
-// The simplified single-leg workspace (MODEL.md §2): an annular sector in the ground plane.
+// The simplified single-leg workspace (docs/model.md §2): an annular sector in the ground plane.
 #include "geometry/polygon.h"
 
 namespace hexplan {

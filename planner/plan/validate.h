@@ -1,6 +1,6 @@
 #pragma once
 // Re-checks a plan, from this program or any other, against every invariant of
-// docs/model.md §6-§8 (the paper's model and the extended one: sway headings, re-placement,
+// docs/model.md §12 (the paper's model and the extended one: sway headings, re-placement,
 // faults with their step), using only what the plan holds (robot, map, parameters, faults,
 // states). Each message names the section it enforces.
 #include "plan/plan.h"

@@ -1,5 +1,5 @@
 #pragma once
-// Leg geometry of a hexapod with legs on a circle (MODEL.md §2). The values come from a
+// Leg geometry of a hexapod with legs on a circle (docs/model.md §2). The values come from a
 // robot file (assets/robots/*.json, read by the application); the defaults are the
 // Elspider's (paper Table II).
 #include "geometry/sector.h"

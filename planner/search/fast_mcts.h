@@ -1,5 +1,5 @@
 #pragma once
-// Fast-MCTS (paper §III-B, Algorithm 1, as MODEL.md §7 states it). One iteration expands
+// Fast-MCTS (paper §III-B, Algorithm 1, as docs/model.md §8 states it). One iteration expands
 // every child of the chosen node and rolls out once from each (to the goal or until stuck);
 // the farthest rollout, kept as a chain of tree nodes, becomes the master branch when it
 // goes farther than the best so far. Then the search backtracks from the master branch's

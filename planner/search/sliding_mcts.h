@@ -1,5 +1,5 @@
 #pragma once
-// Sliding-MCTS (paper §III-C, Algorithm 2, as MODEL.md §7 states it). Each iteration is
+// Sliding-MCTS (paper §III-C, Algorithm 2, as docs/model.md §8 states it). Each iteration is
 // one sample: UCB (C) descends through fully expanded nodes, one random untried action is
 // expanded, a rollout of N_SimStepNum random steps scores the new node
 //   J = w_sim J_SimStepL + w_stepexp J_StepExp + w_marginexp J_marginExp + w_dis J_disToPar

@@ -1,5 +1,5 @@
 #pragma once
-// A terrain as authored (MODEL.md §3): explicit foothold points plus regions minus holes.
+// A terrain as authored (docs/model.md §3): explicit foothold points plus regions minus holes.
 // This is the plain value the application's map codec fills; Terrain resolves it.
 #include "geometry/polygon.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 // The resolved terrain: every place a foot may land, as one indexed list of points, with a
-// uniform-grid spatial index for workspace-sector queries (MODEL.md §3).
+// uniform-grid spatial index for workspace-sector queries (docs/model.md §3).
 #include "geometry/sector.h"
 #include "terrain/map_spec.h"
 

@@ -114,7 +114,7 @@ int check_command(const Argv& argv) {
   }
   const int transitions = static_cast<int>(plan.states.size()) - 1;
   if (violations.empty()) {
-    std::printf("valid: %zu states, %d transitions satisfy every invariant of docs/model.md §6-§8\n", plan.states.size(),
+    std::printf("valid: %zu states, %d transitions satisfy every invariant of docs/model.md §12\n", plan.states.size(),
                 std::max(transitions, 0));
     return 0;
   }

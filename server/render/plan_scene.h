@@ -17,7 +17,7 @@ std::string plan_title(const Plan& plan);
 // io::InputError (field "step") otherwise, and when the plan has no states.
 int resolve_step(const Plan& plan, int step);
 
-// The plan's terrain with its start pad (MODEL.md §2): the footholds the planner saw.
+// The plan's terrain with its start pad (docs/model.md §2): the footholds the planner saw.
 Terrain plan_terrain(const Plan& plan);
 
 // A map shape's outline in world metres (circles as `segments`-gons), counter-clockwise.

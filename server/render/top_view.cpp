@@ -176,7 +176,7 @@ void draw_robot(Canvas& cv, const Plan& plan, int step, const PlotFrame& f, cons
   }
 }
 
-// The COG (the body centre, MODEL.md §2) on top of everything.
+// The COG (the body centre, docs/model.md §2) on top of everything.
 void draw_cog(Canvas& cv, const Plan& plan, int step, const PlotFrame& f, const Style& st) {
   const Vec2& b = plan.states[static_cast<std::size_t>(step)].body;
   const P cog = f.to_px(b.x(), b.y());

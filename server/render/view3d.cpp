@@ -151,7 +151,7 @@ void draw_robot(Mesh& mesh, const Plan& plan, const StateRecord& s) {
   }
 }
 
-// Swing-foot trajectories of transitions 1..step (MODEL.md §8): lift to the clearance,
+// Swing-foot trajectories of transitions 1..step (docs/model.md §11): lift to the clearance,
 // travel with a quintic time law, land. One colour per leg.
 // Returns the legs that swung.
 LegMask draw_trajectories(Mesh& mesh, const Plan& plan, int step, const Vec3& eye) {
