@@ -10,6 +10,7 @@ add_library(hexplan_planner STATIC
   gait/transition.cpp
   plan/planner.cpp
   plan/validate.cpp
+  plan/stance.cpp
 )
 target_include_directories(hexplan_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexplan_planner PUBLIC Eigen3::Eigen PRIVATE hexplan_warnings)

@@ -16,7 +16,7 @@ foreach(sub render http)
   endif()
 endforeach()
 
-add_library(hexplan_cli STATIC cli/args.cpp cli/plan_commands.cpp cli/bench.cpp cli/bench_report.cpp)
+add_library(hexplan_cli STATIC cli/args.cpp cli/plan_commands.cpp cli/bench.cpp cli/bench_report.cpp cli/faults.cpp)
 target_compile_definitions(hexplan_cli PRIVATE ${HEXPLAN_CLI_DEFS})
 target_include_directories(hexplan_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexplan_cli PUBLIC hexplan_io ${HEXPLAN_CLI_LIBS} Threads::Threads PRIVATE hexplan_warnings)

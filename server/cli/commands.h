@@ -17,5 +17,6 @@ int check_command(const Argv& args);
 int render_command(const Argv& args);  // server/render
 int serve_command(const Argv& args);   // server/http
 int bench_command(const Argv& args);   // server/cli/bench
+int faults_command(const Argv& args);  // server/cli/faults
 
 }  // namespace hexplan::cli

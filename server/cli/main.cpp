@@ -29,6 +29,8 @@ const Command kCommands[] = {
 #endif
     {"bench", "bench [--densities 300,350,400] [--maps 20] [--seed S] [--methods a,b] [--jobs N] [--preset paper|extended] [--set name=value]... [--broken 2,5] [--out DIR]",
      hexplan::cli::bench_command},
+    {"faults", "faults [--maps flat,segmented,hole,trenches,bricks] [--methods sliding-mcts] [--seeds N] [--jobs N] [--preset extended|paper] [--set name=value]... [--out DIR]",
+     hexplan::cli::faults_command},
 };
 
 void usage(std::FILE* to) {

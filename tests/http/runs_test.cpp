@@ -8,14 +8,15 @@ namespace hexplan::test {
 
 namespace {
 
-// The request `hexplan plan` would make, with the server's defaults applied to it.
+// The request `hexplan plan` would make, with the server's defaults applied to it (the
+// extended preset, docs/model.md §9).
 PlanRequest reference_request(const json& map, const std::string& method, const json& params, std::uint64_t seed,
                               const json& broken = json::array()) {
   PlanRequest rq;
   rq.map = map.is_string() ? io::load_map(map.get<std::string>()) : io::map_from_json(map, "map");
   rq.robot = io::load_robot("elspider");
   rq.method = *method_from_name(method);
-  rq.params = io::params_from_json(params);
+  rq.params = io::params_from_json(params, preset_params(kDefaultPreset));
   if (rq.params.time_limit_s == 0) rq.params.time_limit_s = 300;  // the server's time cap
   rq.seed = seed;
   rq.broken = io::broken_from_json(broken);

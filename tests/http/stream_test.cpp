@@ -60,7 +60,7 @@ PlanRequest request_for(const json& map, const std::string& method, const json& 
   rq.map = io::map_from_json(map, "map");
   rq.robot = io::load_robot("elspider");
   rq.method = *method_from_name(method);
-  rq.params = io::params_from_json(params);
+  rq.params = io::params_from_json(params, preset_params(kDefaultPreset));
   rq.params.time_limit_s = 300;
   rq.seed = seed;
   return rq;

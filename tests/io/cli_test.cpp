@@ -79,17 +79,31 @@ TEST(Cli, PlanWritesJsonAndASummaryAndCheckAcceptsIt) {
 }
 
 TEST(Cli, CheckReportsEachViolationWithStepAndLeg) {
-  const std::string path = tmp("plan2.json");
-  ASSERT_EQ(run("plan --map flat --method tripod --out " + path).code, 0);
-  auto j = hexplan::io::parse_json(hexplan::io::read_file(path));
-  // Declare L2 broken in a plan where it walks: every state with L2 down violates.
-  j["broken_legs"] = hexplan::io::json::array({2});
-  const std::string bad = tmp("plan2-bad.json");
-  hexplan::io::write_file_atomic(bad, j.dump());
-  const Result r = run("check " + bad);
-  EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("step 0, leg L2: broken leg is on the ground"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("invalid: "), std::string::npos);
+  // Declare L2 broken at the start in a plan where it walks.
+  for (const std::string preset : {"paper", "extended"}) {
+    SCOPED_TRACE(preset);
+    const std::string path = tmp("plan2-" + preset + ".json");
+    ASSERT_EQ(run("plan --map flat --method tripod --preset " + preset + " --out " + path).code, 0);
+    auto j = hexplan::io::parse_json(hexplan::io::read_file(path));
+    j["broken_legs"] = hexplan::io::json::array({2});
+    j["faults"] = hexplan::io::json::array({{{"leg", 2}, {"step", 0}}});
+    const std::string bad = tmp("plan2-bad-" + preset + ".json");
+    hexplan::io::write_file_atomic(bad, j.dump());
+    const Result r = run("check " + bad);
+    EXPECT_EQ(r.code, 1);
+    if (preset == "paper") {
+      // The paper: a leg broken at the start is up from the start (docs/model.md §7.3).
+      EXPECT_NE(r.out.find("step 0, leg L2: leg broken at the start is on the ground"), std::string::npos) << r.out;
+    } else {
+      // Broken while standing: it may stay down at step 0, but the tripod swings L2 in
+      // transition 1 or 2 (the tripods alternate) and lands it.
+      EXPECT_EQ(r.out.find("step 0, leg L2"), std::string::npos) << r.out;
+      const bool lands = r.out.find("step 1, leg L2: broken leg lands after its fault step") != std::string::npos ||
+                         r.out.find("step 2, leg L2: broken leg lands after its fault step") != std::string::npos;
+      EXPECT_TRUE(lands) << r.out;
+    }
+    EXPECT_NE(r.out.find("invalid: "), std::string::npos);
+  }
 }
 
 TEST(Cli, MapRandomListsThePointsAndIsReproducible) {

@@ -73,6 +73,34 @@ TEST(BrokenLegs, ParsedFromJsonAndText) {
   EXPECT_EQ(error_of([] { io::broken_from_text("0"); }), "--broken: leg numbers are 1-6 separated by commas, got \"0\"");
 }
 
+TEST(Faults, ParsedFromTextAndJsonWithTheirStep) {
+  const FaultSchedule f = io::faults_from_text({"3@12", "5"});
+  EXPECT_EQ(f.step[2], 12);
+  EXPECT_EQ(f.step[4], 0);
+  EXPECT_EQ(f.at(0), leg_bit(4));
+  EXPECT_EQ(f.at(11), leg_bit(4));
+  EXPECT_EQ(f.at(12), leg_bit(2) | leg_bit(4));
+  EXPECT_EQ(io::faults_to_json(f), json::array({{{"leg", 3}, {"step", 12}}, {{"leg", 5}, {"step", 0}}}));
+  EXPECT_EQ(io::faults_from_json(io::faults_to_json(f)), f);
+  EXPECT_EQ(error_of([] { io::faults_from_text({"7@1"}); }), "--fault: expects LEG or LEG@STEP with a leg 1-6, got \"7@1\"");
+  EXPECT_EQ(error_of([] { io::faults_from_text({"3@-1"}); }), "--fault: expects LEG@STEP with a step 0-10000, got \"3@-1\"");
+  EXPECT_EQ(error_of([] { io::faults_from_text({"3@2", "3@4"}); }), "--fault: leg 3 is listed twice");
+  EXPECT_EQ(error_of([] { io::faults_from_json(json::array({{{"leg", 2}, {"when", 1}}})); }),
+            "faults[0].when: is not a field of a fault (leg, step)");
+}
+
+TEST(ParamsCodec, PresetComesFirstWhateverItsPlace) {
+  const Params p = io::params_from_json(json{{"sway_max_deg", 30}, {"preset", "extended"}});
+  EXPECT_EQ(p.preset, "extended");
+  EXPECT_EQ(p.sway_max_deg, 30);
+  EXPECT_EQ(p.replacement, 1);
+  EXPECT_EQ(io::params_to_json(p)["preset"], "extended");
+  EXPECT_EQ(error_of([] { io::params_from_json(json{{"preset", "fast"}}); }),
+            "params.preset: unknown preset \"fast\" (known: paper, extended)");
+  // A plan file without a preset is the paper's (older files).
+  EXPECT_EQ(io::params_from_json(json{{"bm_min", 0.05}}).preset, "paper");
+}
+
 TEST(PlanCodec, RoundTripKeepsEveryState) {
   PlanRequest rq;
   rq.map = io::load_map("hole");

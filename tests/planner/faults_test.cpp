@@ -1,0 +1,274 @@
+// The extended model (docs/model.md §7) on constructed cases with hand-derived answers:
+// a rear-leg fault that needs sway, a stance that needs a re-placement move, a support leg
+// that breaks mid-walk; the presets; the validator's verdicts on each.
+#include "io/files.h"
+#include "plan/planner.h"
+#include "plan/stance.h"
+#include "plan/validate.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace hexplan;
+
+namespace {
+
+constexpr LegMask L(int n) { return leg_bit(n - 1); }
+
+Params extended_without_standing() {
+  Params p = preset_params("extended");
+  p.fault_standing = 0;  // legs broken at step 0 up from the start, as in the paper
+  return p;
+}
+
+// Flat ground (0.1 m grid) whose goal lies at 30 degrees: MD is parallel to the line
+// through the nominal feet of L1 (+30 deg) and L4 (-150 deg), which passes through the COG.
+MapSpec thirty_degree_map() {
+  MapSpec m;
+  m.name = "thirty";
+  m.bounds = {-3, 10, -3, 8};
+  m.start = Vec2::Zero();
+  m.goal = Vec2(6 * std::cos(M_PI / 6), 6 * std::sin(M_PI / 6));
+  m.resolution = 0.1;
+  Shape r;
+  r.min = Vec2(-3, -3);
+  r.max = Vec2(10, 8);
+  m.regions.push_back(r);
+  return m;
+}
+
+PlanRequest request(const MapSpec& map, const Params& params, const FaultSchedule& faults,
+                    Method method = Method::FreeGait) {
+  PlanRequest rq;
+  rq.map = map;
+  rq.robot = io::load_robot("elspider");
+  rq.params = params;
+  rq.method = method;
+  rq.faults = faults;
+  return rq;
+}
+
+const SupportOption* find_option(const std::vector<SupportOption>& options, LegMask s) {
+  for (const SupportOption& o : options)
+    if (o.support == s) return &o;
+  return nullptr;
+}
+
+std::string violations_text(const std::vector<Violation>& vs) {
+  std::string s;
+  for (const Violation& v : vs) s += "step " + std::to_string(v.step) + " leg " + std::to_string(v.leg + 1) + ": " + v.message + "\n";
+  return s;
+}
+
+}  // namespace
+
+TEST(Presets, PaperIsTheDefaultStructAndExtendedTurnsOnTheThreeExtensions) {
+  const Params paper = preset_params("paper"), ext = preset_params("extended");
+  EXPECT_EQ(paper.preset, "paper");
+  EXPECT_EQ(paper.sway_max_deg, Params{}.sway_max_deg);
+  EXPECT_EQ(paper.sway_max_deg, 0);
+  EXPECT_EQ(paper.replacement, 0);
+  EXPECT_EQ(paper.fault_standing, 0);
+  EXPECT_EQ(ext.preset, "extended");
+  EXPECT_EQ(ext.sway_max_deg, 90);
+  EXPECT_EQ(ext.replacement, 1);
+  EXPECT_EQ(ext.fault_standing, 1);
+  EXPECT_THROW(preset_params("fast"), std::invalid_argument);
+  // 0, +-30, +-60, +-90 degrees: seven headings, straight first.
+  const Robot robot(io::load_robot("elspider"));
+  const MapSpec map = thirty_degree_map();
+  const Terrain terrain(map, {});
+  const TransitionModel model(robot, terrain, ext, 0);
+  ASSERT_EQ(model.headings().size(), 7u);
+  EXPECT_EQ(model.headings()[0], 0.0);
+  EXPECT_NEAR(model.headings()[6], -M_PI / 2, 1e-12);
+}
+
+TEST(Sway, ARearLegFaultNeedsSwayToLiftItsNeighbour) {
+  // L3 (rear left) is up. Lifting L2 needs support L1 L4 L5 L6, whose edge L1-L4 passes
+  // through the COG at the start stance: SM = 0 < BM_min. With MD parallel to that edge,
+  // no straight body move changes the COG's distance to it, so the paper's model can never
+  // lift L2 while L1 and L4 stand. A move of 0.1 m at -90 degrees (to the right of MD,
+  // towards the inside of L1 L4 L5 L6) puts the COG 0.1 m inside that edge; the polygon's
+  // other edges are chords of 60 degrees at 1.08 cos 30 = 0.935 m from the start, so the
+  // margin is then exactly 0.1 m.
+  const LegMask swing_l2 = static_cast<LegMask>(L(1) | L(4) | L(5) | L(6));
+  const LegMask all_but_l3 = static_cast<LegMask>(kAllLegs & ~L(3));
+  for (bool sway : {false, true}) {
+    SCOPED_TRACE(sway ? "extended" : "paper");
+    const Params params = sway ? extended_without_standing() : preset_params("paper");
+    PlanRun run(request(thirty_degree_map(), params, FaultSchedule::from_mask(L(3))));
+    const TransitionModel& model = run.model();
+    const HexState x0 = run.committed().front();
+    ASSERT_EQ(x0.contact(), all_but_l3);
+    std::vector<SupportOption> options;
+    model.feasible_supports(x0, options, false);
+    EXPECT_EQ(find_option(options, swing_l2), nullptr);
+    ASSERT_NE(find_option(options, all_but_l3), nullptr);
+    const SupportOption shift = *find_option(options, all_but_l3);  // L3 up: a pure body move
+    SupportOption straight = shift;
+    straight.dir = model.motion_direction(x0.body);
+    std::vector<HexState> landed;
+    ASSERT_TRUE(model.land(x0, straight, 0.3, 1, landed));
+    model.feasible_supports(landed[0], options, false);
+    EXPECT_EQ(find_option(options, swing_l2), nullptr) << "a straight move cannot leave the line L1-L4";
+
+    SupportOption right = shift;
+    const Vec2 md = model.motion_direction(x0.body);
+    right.dir = Vec2(md.y(), -md.x());  // -90 degrees
+    landed.clear();
+    ASSERT_TRUE(model.land(x0, right, 0.1, 1, landed));
+    model.feasible_supports(landed[0], options, false);
+    const SupportOption* lift = find_option(options, swing_l2);
+    ASSERT_NE(lift, nullptr);
+    EXPECT_NEAR(lift->cog_margin, 0.1, 1e-9);
+
+    // The validator: that sideways move is a heading of the extended model's set only.
+    Plan plan = run.plan();
+    plan.states.resize(1);
+    plan.states.push_back(run.record(landed[0]));
+    const std::string v = violations_text(check_plan(plan));
+    if (sway) EXPECT_EQ(v, "");
+    else EXPECT_NE(v.find("does not move along the motion direction towards the goal"), std::string::npos) << v;
+  }
+}
+
+TEST(Sway, TheExtendedModelReachesAStateWhereL2CanLiftWithinTwoTransitions) {
+  // The same start: the extended action space is not cut off from a state in which L1 L4
+  // L5 L6 hold the COG (a sway or a re-placement of L1 or L4 gets there; a straight body
+  // move alone cannot, above).
+  PlanRun run(request(thirty_degree_map(), extended_without_standing(), FaultSchedule::from_mask(L(3))));
+  const TransitionModel& model = run.model();
+  // Within two transitions (the heading rule prepares the lift of the most restricted
+  // leg, which need not be L2 at the first one).
+  std::vector<HexState> next, next2;
+  model.successors(run.committed().front(), next);
+  int found = 0;
+  std::vector<SupportOption> options;
+  for (const HexState& y : next) {
+    model.successors(y, next2);
+    for (const HexState& z : next2) {
+      model.feasible_supports(z, options, false);
+      found += find_option(options, static_cast<LegMask>(L(1) | L(4) | L(5) | L(6))) != nullptr ? 1 : 0;
+    }
+  }
+  EXPECT_GT(found, 0);
+}
+
+TEST(Replacement, L1AndL6BrokenStandingReplaceL2AndL5ThenLiftBoth) {
+  // L1 and L6 break while the robot stands on all six. Lifting both needs a support state
+  // within L2 L3 L4 L5, whose edge L2-L5 (nominal feet at (0, +-1.08)) passes through the
+  // COG: SM = 0, so at the start they must carry load. L1 L3 L4 L6 hold the COG in the
+  // rectangle +-0.935 x +-0.54 (SM 0.54 m): with the body staying, L2 and L5 can be
+  // re-placed; the foothold rule puts them forward (largest KM along +x), the edge L2-L5
+  // then lies ahead of the COG and L1 and L6 can (so must) be lifted together.
+  const MapSpec flat = io::load_map("flat");
+  const FaultSchedule faults = FaultSchedule::from_mask(static_cast<LegMask>(L(1) | L(6)));
+  PlanRun run(request(flat, preset_params("extended"), faults));
+  const TransitionModel& model = run.model();
+  const HexState x0 = run.committed().front();
+  EXPECT_EQ(x0.contact(), kAllLegs);
+  std::vector<SupportOption> options;
+  model.feasible_supports(x0, options);
+  ASSERT_FALSE(options.empty());
+  for (const SupportOption& o : options)
+    EXPECT_EQ(o.support & (L(1) | L(6)), L(1) | L(6)) << support_state_string(o.support);
+  const SupportOption* rect = find_option(options, static_cast<LegMask>(L(1) | L(3) | L(4) | L(6)));
+  ASSERT_NE(rect, nullptr);
+  EXPECT_NEAR(rect->cog_margin, 0.54, 1e-9);
+
+  std::vector<HexState> next;
+  model.successors(x0, next);
+  const HexState* replaced = nullptr;
+  for (const HexState& y : next)
+    if (y.support == rect->support && y.body == x0.body) replaced = &y;
+  ASSERT_NE(replaced, nullptr) << "no re-placement move of L2 and L5";
+  EXPECT_TRUE(replaced->replaced);
+  EXPECT_GT(model.foot_position(*replaced, 1).x(), 0.05);
+  EXPECT_GT(model.foot_position(*replaced, 4).x(), 0.05);
+  model.feasible_supports(*replaced, options);
+  ASSERT_FALSE(options.empty());
+  for (const SupportOption& o : options) EXPECT_EQ(o.support & (L(1) | L(6)), 0) << support_state_string(o.support);
+
+  // At most one re-placement between body moves: from there, a transition that keeps the
+  // body only comes from a support state that cannot move it (MS < progress_eps).
+  model.successors(*replaced, next);
+  for (const HexState& z : next)
+    if (z.step == 0) {
+      const SupportOption* o = find_option(options, z.support);
+      ASSERT_NE(o, nullptr);
+      EXPECT_LT(o->max_step, preset_params("extended").progress_eps);
+    }
+
+  // The paper's model: both legs up from the start, the same SM = 0: it cannot stand.
+  const Plan paper = make_plan(request(flat, preset_params("paper"), faults));
+  EXPECT_EQ(paper.result.status, PlanStatus::Stuck);
+  EXPECT_EQ(paper.result.steps, 0);
+  EXPECT_NE(paper.result.reason.find("cannot stand"), std::string::npos) << paper.result.reason;
+}
+
+TEST(MidWalkFault, ASupportLegIsLiftedAtTheFirstTransitionThatCanAndNeverLandsAgain) {
+  // The free gait on flat ground, healthy; L3 breaks at the first step k >= 3 where it
+  // stands. Before k nothing changes (the schedule has not struck). At state k, L1 L2 L4
+  // L5 L6 hold the COG (every foot in its workspace around the body: checked below from
+  // the plan itself); then the rule lifts L3 at transition k+1 and it stays up.
+  const MapSpec flat = io::load_map("flat");
+  const Plan healthy = make_plan(request(flat, preset_params("extended"), {}));
+  ASSERT_EQ(healthy.result.status, PlanStatus::Goal);
+  int k = -1;
+  for (std::size_t i = 3; i < healthy.states.size() && k < 0; ++i)
+    if (has_leg(healthy.states[i].contact, 2)) k = static_cast<int>(i);
+  ASSERT_GT(k, 0);
+  FaultSchedule faults;
+  faults.step[2] = k;
+  PlanRun run(request(flat, preset_params("extended"), faults));
+  run.run_to_end();
+  const Plan plan = run.plan();
+  ASSERT_GT(static_cast<int>(plan.states.size()), k + 1);
+  for (int i = 0; i <= k; ++i) EXPECT_EQ(plan.states[i].body, healthy.states[i].body) << i;
+  // Can L3 be lifted at state k? The COG's margin in the hull of the other five feet.
+  std::array<Vec2, kLegs> pts;
+  int n = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (i != 2 && has_leg(plan.states[k].contact, i)) pts[n++] = plan.states[k].feet[i];
+  const bool can_lift = hull_margin(pts.data(), n, plan.states[k].body) >= plan.params.bm_min;
+  ASSERT_TRUE(can_lift);
+  for (std::size_t i = k + 1; i < plan.states.size(); ++i) EXPECT_FALSE(has_leg(plan.states[i].contact, 2)) << i;
+  EXPECT_EQ(violations_text(check_plan(plan)), "");
+  EXPECT_EQ(plan.faults.step[2], k);
+
+  // A plan in which L3 lands again, or stays down although it could be lifted, is invalid.
+  Plan lands = plan;
+  const std::size_t last = lands.states.size() - 1;
+  lands.states[last].contact |= L(3);
+  lands.states[last].fault &= static_cast<LegMask>(~L(3));
+  EXPECT_NE(violations_text(check_plan(lands)).find("broken leg lands after its fault step"), std::string::npos);
+  Plan late = plan;
+  late.faults.step[2] = k - 1;  // broken at state k-1: transition k either kept it down or landed it
+  const std::string v = violations_text(check_plan(late));
+  EXPECT_TRUE(v.find("stay down although support state") != std::string::npos ||
+              v.find("broken leg lands after its fault step") != std::string::npos)
+      << v;
+}
+
+TEST(Stance, OnlyOppositePairsLeaveEveryLegASwingButThreeNeighboursCannotHoldTheCog) {
+  // Three consecutive legs (e.g. L4 L5 L6, all on the right) cannot hold the COG: their
+  // workspaces reach at most y = -0.29 + 0.86 sin 15 deg = -0.0674 m (L4's and L6's outer
+  // corner; L5's reaches y = -0.58 + ... < 0 as well), so the COG at y = 0 is at least
+  // 0.0674 m outside. A pair that is not opposite leaves some leg whose swing needs three
+  // consecutive legs; the opposite pairs L1+L4, L2+L5, L3+L6 do not.
+  const Robot robot(io::load_robot("elspider"));
+  for (int i = 0; i < kLegs; ++i)
+    for (int j = i + 1; j < kLegs; ++j) {
+      const LegMask working = static_cast<LegMask>(kAllLegs & ~leg_bit(i) & ~leg_bit(j));
+      const StanceCheck c = check_stance(robot, working, 0.05);
+      const bool opposite = j == i + 3;
+      EXPECT_EQ(c.possible, opposite) << "L" << i + 1 << "+L" << j + 1 << ": " << c.reason;
+      if (!opposite) {
+        const double corner = -0.29 + 0.86 * std::sin(15 * M_PI / 180);  // hip 0.58 sin 30 = 0.29
+        EXPECT_NEAR(c.best_margin, corner, 1e-3) << "L" << i + 1 << "+L" << j + 1;
+      }
+    }
+  EXPECT_TRUE(check_stance(robot, static_cast<LegMask>(kAllLegs & ~L(3)), 0.05).possible);
+}
