@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 
 namespace hexplan::cli {
 
@@ -61,6 +62,15 @@ long long Args::get_int(const std::string& name, long long fallback, long long l
 
 std::uint64_t Args::get_seed(const std::string& name, std::uint64_t fallback) const {
   return static_cast<std::uint64_t>(get_int(name, static_cast<long long>(fallback), 0, INT64_MAX));
+}
+
+std::vector<std::string> split_list(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
 }
 
 void apply_sets(Params& params, const std::vector<std::string>& sets) {

@@ -30,6 +30,9 @@ private:
   std::vector<std::string> positionals_;
 };
 
+// "a,b,,c" -> {"a", "b", "c"} (empty items dropped).
+std::vector<std::string> split_list(const std::string& s);
+
 // Applies `--set name=value` items to params (InputError on unknown names or bad values).
 void apply_sets(Params& params, const std::vector<std::string>& sets);
 

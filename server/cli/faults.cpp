@@ -24,15 +24,6 @@ namespace hexplan::cli {
 
 namespace {
 
-std::vector<std::string> split_list(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 std::string fault_name(LegMask legs) {
   std::string s;
   for (int i = 0; i < kLegs; ++i)
@@ -190,7 +181,7 @@ int faults_command(const Argv& argv) {
       for (int r = 0; r < rows; ++r) {
         const double fr = fraction[{sets[static_cast<std::size_t>(r)], m + "\n" + method}];
         char label[16];
-        std::snprintf(label, sizeof label, "%.0f%%", 100 * fr);
+        std::snprintf(label, sizeof label, "%.0f%%", 100 * std::min(fr, 1.0));  // the last step may pass the goal
         svg << "<rect x=\"" << left + c * cw << "\" y=\"" << top + r * ch << "\" width=\"" << cw - 2 << "\" height=\""
             << ch - 2 << "\" fill=\"" << colour(fr) << "\"/><text x=\"" << left + c * cw + cw / 2 << "\" y=\""
             << top + r * ch + 15 << "\" text-anchor=\"middle\">" << label << "</text>\n";

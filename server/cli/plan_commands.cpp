@@ -48,7 +48,7 @@ int plan_command(const Argv& argv) {
   rq.seed = args.get_seed("seed", 1);
   rq.broken = io::broken_from_text(args.get("broken"));
   rq.faults = io::faults_from_text(args.all("fault"), "--fault", FaultSchedule::from_mask(rq.broken));
-  rq.broken = 0;  // now part of rq.faults (step 0)
+  rq.broken = rq.faults.at(0);  // the legs broken at the start, also in rq.faults
   rq.params = io::preset_from_text(args.get("preset", kDefaultPreset));
   apply_sets(rq.params, args.all("set"));
   PlanRun run(rq);

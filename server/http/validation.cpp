@@ -247,7 +247,7 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
   it = body.find("faults");  // [{"leg": 3, "step": 12}]: legs that break mid-walk (docs/model.md §7.3)
   if (it != body.end()) {
     rq.faults = io::faults_from_json(*it, "faults", FaultSchedule::from_mask(rq.broken));
-    rq.broken = 0;
+    rq.broken = rq.faults.at(0);
   }
   int broken = 0;
   for (int i = 0; i < kLegs; ++i) broken += has_leg(rq.schedule().ever(), i) ? 1 : 0;

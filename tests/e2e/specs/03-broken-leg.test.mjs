@@ -47,10 +47,11 @@ test('a broken leg is never a support leg in the gait chart', async () => {
     // and the metrics say how it went
     const metrics = await page.getByTestId('metrics').textContent();
     assert.match(metrics, /advance [0-9.]+ m in [0-9]+ steps/);
-    // the server's plan agrees: L2 never on the ground
+    // the server's plan agrees: L2 never on the ground after the start (the extended model
+    // breaks it while the robot stands, docs/model.md §7.3; the first transition lifts it)
     const run = await api('GET', `/api/runs/${s.run.id}`);
     assert.equal(run.status, 200);
-    assert.ok(run.body.plan.states.every((st) => st.contact[1] === false));
+    assert.ok(run.body.plan.states.slice(1).every((st) => st.contact[1] === false));
     assert.deepEqual(errors, []);
   } finally {
     await app.close();
