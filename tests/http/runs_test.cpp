@@ -62,6 +62,29 @@ TEST(HttpRuns, BuiltInMapByNameWithBrokenLegGivesTheCommandLinePlan) {
   EXPECT_EQ(run["plan"]["broken_legs"], json({2}));
 }
 
+TEST(HttpRuns, FaultsWithTheirStepAndThePaperPresetGiveTheCommandLinePlan) {
+  TestServer server;
+  // L3 breaks at step 4 (docs/model.md §7.3), in both presets.
+  for (const char* preset : {"extended", "paper"}) {
+    SCOPED_TRACE(preset);
+    const json params = {{"n_samp", 30}, {"preset", preset}};
+    const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}, {"params", params},
+                                                      {"seed", 5}, {"faults", {{{"leg", 3}, {"step", 4}}}}});
+    const json run = wait_run_end(server.port(), id);
+    ASSERT_EQ(run["status"], "finished");
+    PlanRequest rq = reference_request(small_map(), "free-gait", params, 5);
+    rq.faults.step[2] = 4;
+    EXPECT_EQ(without_timing(run["plan"]), without_timing(io::plan_to_json(make_plan(rq))));
+    EXPECT_EQ(run["plan"]["faults"], json::array({{{"leg", 3}, {"step", 4}}}));
+    EXPECT_EQ(run["plan"]["params"]["preset"], preset);
+  }
+  // A leg listed twice is a 400 naming the field.
+  const auto r = post(server.port(), "/api/runs",
+                      json{{"map", small_map()}, {"method", "tripod"}, {"broken_legs", {3}}, {"faults", {{{"leg", 3}, {"step", 2}}}}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(r.json_body["error"]["field"], "faults[0]");
+}
+
 TEST(HttpRuns, StepThenResumeGivesTheSamePlanAsARunToTheEnd) {
   TestServer server;
   const json params = {{"n_samp", 30}};
