@@ -59,7 +59,7 @@ const std::vector<ParamInfo>& param_registry() {
       HEXPLAN_PARAM(threads, "count", "sliding-mcts", "Worker threads of Sliding-MCTS (root parallel); 1 is byte-deterministic.", 1, 64, true),
       HEXPLAN_PARAM(sway_max_deg, "deg", "all", "Body sway: the largest heading of the body motion off the goal direction (0: straight to the goal, the paper).", 0.0, 90.0, false),
       HEXPLAN_PARAM(sway_step_deg, "deg", "all", "Body sway: spacing of the heading set {0, +-step, +-2 step, ... up to sway_max_deg} (at most 13 headings).", 15.0, 90.0, false),
-      HEXPLAN_PARAM(replacement, "count", "free-gait, mcts methods", "1: re-placement moves (the body stays, swing legs land at footholds that score better); 0: the paper.", 0, 1, true),
+      HEXPLAN_PARAM(replacement, "count", "mcts methods", "1: re-placement moves (the body stays, swing legs land at footholds that score better); 0: the paper.", 0, 1, true),
       HEXPLAN_PARAM(fault_standing, "count", "all", "1: a leg broken at step k stays down and carries load until the first transition that can lift it; 0: up from the start (the paper).", 0, 1, true),
   };
   return registry;
