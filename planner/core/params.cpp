@@ -28,6 +28,7 @@ Params preset_params(std::string_view name) {
     p.sway_step_deg = 30;
     p.replacement = 1;
     p.fault_standing = 1;
+    p.n_sim_steps = 6;  // docs/model.md §9: shorter random rollouts score the sway moves better
     return p;
   }
   throw std::invalid_argument("unknown preset \"" + std::string(name) + "\" (known: paper, extended)");
