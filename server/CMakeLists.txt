@@ -19,6 +19,7 @@ add_library(hexplan_cli STATIC
   cli/bench_report.cpp
   cli/render_command.cpp
   cli/serve_command.cpp
+  cli/faults.cpp
 )
 target_include_directories(hexplan_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexplan_cli PUBLIC hexplan_io hexplan_http hexplan_renderer Threads::Threads PRIVATE hexplan_warnings)

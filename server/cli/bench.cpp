@@ -26,14 +26,7 @@ namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 void on_interrupt(int) { g_interrupted = 1; }
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
+std::vector<std::string> split(const std::string& s) { return split_list(s); }
 
 struct Job {
   int density, map_index;
@@ -106,7 +99,7 @@ std::string format_duration(double s) {
 }  // namespace
 
 int bench_command(const Argv& argv) {
-  const Args args(argv, {"densities", "maps", "seed", "methods", "jobs", "set", "broken", "out", "run-time-limit"},
+  const Args args(argv, {"densities", "maps", "seed", "methods", "jobs", "preset", "set", "broken", "out", "run-time-limit"},
                   {"no-figures"});
   if (!args.positionals().empty()) throw io::InputError(args.positionals()[0], "unexpected argument");
   std::vector<int> densities;
@@ -136,6 +129,8 @@ int bench_command(const Argv& argv) {
   PlanRequest base;
   base.robot = io::load_robot("elspider");
   base.broken = io::broken_from_text(args.get("broken"));
+  // The paper's experiment by default, so its figures stay reproducible (docs/model.md §9).
+  base.params = io::preset_from_text(args.get("preset", "paper"));
   apply_sets(base.params, args.all("set"));
   if (base.params.time_limit_s == 0 || base.params.time_limit_s > run_limit) base.params.time_limit_s = run_limit;
   const std::filesystem::path out = args.get("out", "out");

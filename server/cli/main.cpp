@@ -15,7 +15,7 @@ struct Command {
 };
 
 const Command kCommands[] = {
-    {"plan", "plan --map NAME|PATH --method M [--seed N] [--broken 2,5] [--set name=value]... [--robot NAME|PATH] [--tree] [--out FILE]",
+    {"plan", "plan --map NAME|PATH --method M [--seed N] [--preset extended|paper] [--broken 2,5] [--fault LEG[@STEP]]... [--set name=value]... [--robot NAME|PATH] [--tree] [--out FILE]",
      hexplan::cli::plan_command},
     {"map", "map random --count N --seed S [--name NAME] [--out FILE]", hexplan::cli::map_command},
     {"methods", "methods [--json]", hexplan::cli::methods_command},
@@ -23,8 +23,10 @@ const Command kCommands[] = {
     {"check", "check PLAN.json", hexplan::cli::check_command},
     {"render", "render --plan FILE [--view top|3d|gait|tree|sheet] [--step K] [--size WxH] --out FILE.png", hexplan::cli::render_command},
     {"serve", "serve [--host 127.0.0.1] [--port 8080] [--maps-dir DIR]", hexplan::cli::serve_command},
-    {"bench", "bench [--densities 300,350,400] [--maps 20] [--seed S] [--methods a,b] [--jobs N] [--set name=value]... [--broken 2,5] [--out DIR]",
+    {"bench", "bench [--densities 300,350,400] [--maps 20] [--seed S] [--methods a,b] [--jobs N] [--preset paper|extended] [--set name=value]... [--broken 2,5] [--out DIR]",
      hexplan::cli::bench_command},
+    {"faults", "faults [--maps flat,segmented,hole,trenches,bricks] [--methods sliding-mcts] [--seeds N] [--jobs N] [--preset extended|paper] [--set name=value]... [--out DIR]",
+     hexplan::cli::faults_command},
 };
 
 void usage(std::FILE* to) {

@@ -8,14 +8,15 @@ namespace hexplan::test {
 
 namespace {
 
-// The request `hexplan plan` would make, with the server's defaults applied to it.
+// The request `hexplan plan` would make, with the server's defaults applied to it (the
+// extended preset, docs/model.md §9).
 PlanRequest reference_request(const json& map, const std::string& method, const json& params, std::uint64_t seed,
                               const json& broken = json::array()) {
   PlanRequest rq;
   rq.map = map.is_string() ? io::load_map(map.get<std::string>()) : io::map_from_json(map, "map");
   rq.robot = io::load_robot("elspider");
   rq.method = *method_from_name(method);
-  rq.params = io::params_from_json(params);
+  rq.params = io::params_from_json(params, preset_params(kDefaultPreset));
   if (rq.params.time_limit_s == 0) rq.params.time_limit_s = 300;  // the server's time cap
   rq.seed = seed;
   rq.broken = io::broken_from_json(broken);
@@ -59,6 +60,29 @@ TEST(HttpRuns, BuiltInMapByNameWithBrokenLegGivesTheCommandLinePlan) {
   const json expected = io::plan_to_json(make_plan(reference_request("random-300", "sliding-mcts", params, 3, {2})));
   EXPECT_EQ(without_timing(run["plan"]), without_timing(expected));
   EXPECT_EQ(run["plan"]["broken_legs"], json({2}));
+}
+
+TEST(HttpRuns, FaultsWithTheirStepAndThePaperPresetGiveTheCommandLinePlan) {
+  TestServer server;
+  // L3 breaks at step 4 (docs/model.md §7.3), in both presets.
+  for (const char* preset : {"extended", "paper"}) {
+    SCOPED_TRACE(preset);
+    const json params = {{"n_samp", 30}, {"preset", preset}};
+    const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}, {"params", params},
+                                                      {"seed", 5}, {"faults", {{{"leg", 3}, {"step", 4}}}}});
+    const json run = wait_run_end(server.port(), id);
+    ASSERT_EQ(run["status"], "finished");
+    PlanRequest rq = reference_request(small_map(), "free-gait", params, 5);
+    rq.faults.step[2] = 4;
+    EXPECT_EQ(without_timing(run["plan"]), without_timing(io::plan_to_json(make_plan(rq))));
+    EXPECT_EQ(run["plan"]["faults"], json::array({{{"leg", 3}, {"step", 4}}}));
+    EXPECT_EQ(run["plan"]["params"]["preset"], preset);
+  }
+  // A leg listed twice is a 400 naming the field.
+  const auto r = post(server.port(), "/api/runs",
+                      json{{"map", small_map()}, {"method", "tripod"}, {"broken_legs", {3}}, {"faults", {{{"leg", 3}, {"step", 2}}}}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(r.json_body["error"]["field"], "faults[0]");
 }
 
 TEST(HttpRuns, StepThenResumeGivesTheSamePlanAsARunToTheEnd) {
