@@ -1,4 +1,4 @@
-// Planar geometry of the robot and its support polygons (MODEL.md §2 and §5), for drawing.
+// Planar geometry of the robot and its support polygons (docs/model.md §2 and §5), for drawing.
 // The planner is the authority; these functions only reproduce what it computes so the UI
 // can show it: workspace sectors, the support polygon (convex hull of the support feet),
 // the reduced polygon (inward offset by bm_min) and the COG's stability margin.
@@ -135,7 +135,7 @@ export function supportGeometry(feet, support, cog, bmMin) {
   return { hull, reduced, margin };
 }
 
-// Whether the robot can stand at the start with these legs broken (MODEL.md §6.6): the
+// Whether the robot can stand at the start with these legs broken (docs/model.md §6.6): the
 // usable legs' nominal feet must hold the COG at least bm_min inside. Returns a sentence
 // when it cannot, or null.
 export function standProblem(robot, broken, bmMin) {
@@ -152,5 +152,5 @@ export function standProblem(robot, broken, bmMin) {
   return null;
 }
 
-// Quintic blend with zero velocity and acceleration at both ends (MODEL.md §8).
+// Quintic blend with zero velocity and acceleration at both ends (docs/model.md §11).
 export const quintic = (u) => u * u * u * (10 - 15 * u + 6 * u * u);

@@ -1,5 +1,5 @@
 // The map being edited (hexplan.map/1) with undo/redo, and the terrain it resolves to
-// (explicit points plus the grid points of regions that lie in no hole, MODEL.md §3).
+// (explicit points plus the grid points of regions that lie in no hole, docs/model.md §3).
 // Every edit goes through apply(), which records the previous version; a failed save
 // never touches the document, so nothing drawn is lost.
 

@@ -1,6 +1,6 @@
 // Playback of a plan: time t runs from 0 (states[0]) to N (states[N]); transition j plays
 // for t in [j-1, j]. The body follows a quintic in time with zero velocity and acceleration
-// at both ends of each transition (MODEL.md §8); support feet stay put; a swing foot lifts
+// at both ends of each transition (docs/model.md §11); support feet stay put; a swing foot lifts
 // to the clearance height, travels and lands (height 16 c s^2 (1-s)^2 along the same
 // quintic, so it too starts and stops at rest); a fault leg floats with the body, held up.
 import { quintic } from './geom.js';
