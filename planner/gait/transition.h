@@ -39,6 +39,16 @@ struct FaultSchedule {
   }
   LegMask ever() const { return at(std::numeric_limits<int>::max()); }
   bool operator==(const FaultSchedule& o) const { return step == o.step; }
+  // "L3, L4 from step 12": every faulted leg, with its step when it is not the start.
+  std::string describe() const {
+    std::string s;
+    for (int i = 0; i < kLegs; ++i) {
+      if (step[i] == kNever) continue;
+      s += (s.empty() ? "L" : ", L") + std::to_string(i + 1);
+      if (step[i] > 0) s += " from step " + std::to_string(step[i]);
+    }
+    return s;
+  }
 };
 
 // A robot state Φ. Feet on the ground stand on terrain footholds (by id); a leg held up

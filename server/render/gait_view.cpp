@@ -50,7 +50,7 @@ void draw_gait_chart(Canvas& cv, const Plan& plan, int step, const Rect& area, c
   const TextStyle leg_style{st.px, colors::ink, Align::Right, VAlign::Middle};
   for (int leg = 0; leg < kLegs; ++leg) {
     const Rect r = g.cell(1, leg);
-    const bool broken = has_leg(plan.broken, leg);
+    const bool broken = has_leg(plan.faults.ever(), leg);  // broken at the start or mid-walk
     cv.text("L" + std::to_string(leg + 1), {g.cells.x - st.px_of(8), r.cy()},
             {leg_style.px, broken ? colors::fault : colors::ink, Align::Right, VAlign::Middle});
   }
@@ -103,7 +103,7 @@ void draw_metrics(Canvas& cv, const Plan& plan, int step, const Rect& area, cons
       {"mean margin", fixed(r.mean_margin, 3) + " m (BM_min " + fixed(plan.params.bm_min, 2) + " m)"},
       {"planning time", fixed(r.planning_time_s, 3) + " s, " + fixed(r.time_per_step_ms, 1) + " ms per step"},
       {"search", std::to_string(r.nodes) + " nodes, " + std::to_string(r.rollouts) + " rollouts"},
-      {"broken legs", plan.broken ? leg_list(plan.broken) : std::string("none")},
+      {"broken legs", plan.faults.ever() ? plan.faults.describe() : std::string("none")},
       {"state " + std::to_string(step),
        "SM " + fixed(s.margin, 3) + " m, step " + fixed(s.step, 3) + " m" +
            (s.support ? ", support " + support_state_string(*s.support) : std::string())},

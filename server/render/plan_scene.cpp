@@ -10,7 +10,7 @@ namespace hexplan::render {
 
 std::string plan_title(const Plan& plan) {
   std::string t = plan.map.name + " \u00b7 " + method_info(plan.method).title + " \u00b7 seed " + std::to_string(plan.seed);
-  if (plan.broken) t += " \u00b7 broken " + leg_list(plan.broken);
+  if (plan.faults.ever()) t += " \u00b7 broken " + plan.faults.describe();
   return t;
 }
 

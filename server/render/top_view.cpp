@@ -130,7 +130,7 @@ void draw_robot(Canvas& cv, const Plan& plan, int step, const PlotFrame& f, cons
   const Robot robot(plan.robot);
   const StateRecord& s = plan.states[static_cast<std::size_t>(step)];
   const double ppm = f.plot.w / (f.x1 - f.x0);
-  const LegMask fault = static_cast<LegMask>(s.fault | plan.broken | (kAllLegs & ~s.contact));
+  const LegMask fault = static_cast<LegMask>(s.fault | (kAllLegs & ~s.contact));
   for (int leg = 0; leg < kLegs; ++leg) {
     const std::vector<P> px = to_px(f, sector_outline(robot.workspace(leg, s.body, s.yaw)));
     cv.fill_polygon(px, with_alpha(colors::sector, 20));

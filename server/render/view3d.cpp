@@ -115,7 +115,7 @@ struct LegPose {
 LegPose leg_pose(const Plan& plan, const Robot& robot, const StateRecord& s, int leg) {
   const RobotGeometry& g = plan.robot;
   LegPose p;
-  p.up = has_leg(static_cast<LegMask>(s.fault | plan.broken | (kAllLegs & ~s.contact)), leg);
+  p.up = has_leg(static_cast<LegMask>(s.fault | (kAllLegs & ~s.contact)), leg);
   const double b = robot.hip_bearing(leg);
   p.hip = at_z(robot.to_world(s.body, s.yaw, g.body_radius * Vec2(std::cos(b), std::sin(b))), g.body_height);
   p.coxa_end = at_z(robot.to_world(s.body, s.yaw, robot.coxa_end_body(leg)), g.body_height);

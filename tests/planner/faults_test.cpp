@@ -272,3 +272,14 @@ TEST(Stance, OnlyOppositePairsLeaveEveryLegASwingButThreeNeighboursCannotHoldThe
     }
   EXPECT_TRUE(check_stance(robot, static_cast<LegMask>(kAllLegs & ~L(3)), 0.05).possible);
 }
+
+// The fault list the pictures and titles print: legs in order 1..6, a start fault bare and a
+// mid-walk one with its step (L4 breaks at the start, L2 at step 12: "L2 from step 12, L4").
+TEST(FaultSchedule, DescribeNamesEachLegInOrderWithItsStep) {
+  FaultSchedule f = FaultSchedule::from_mask(L(4));
+  f.step[1] = 12;
+  EXPECT_EQ(f.describe(), "L2 from step 12, L4");
+  EXPECT_EQ(f.at(11), L(4));
+  EXPECT_EQ(f.at(12), static_cast<LegMask>(L(2) | L(4)));
+  EXPECT_EQ(FaultSchedule{}.describe(), "");
+}
