@@ -13,6 +13,7 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <chrono>
 #include <functional>
 
 namespace hexplan::http {
@@ -30,6 +31,9 @@ Connection* current_connection();
 // Marks the current connection to close after this response (and says so in the header).
 void close_after_response(httplib::Response& res);
 
+// Socket options for the listener: SO_REUSEADDR only (no SO_REUSEPORT).
+void exclusive_socket_options(socket_t sock);
+
 class HardenedServer : public httplib::Server {
 public:
   // Tells idle connections and stream loops to end; call before stop().
@@ -42,8 +46,23 @@ public:
   // the number of header lines: this bounds the memory a request can hold.
   void set_request_byte_limit(std::size_t bytes) { request_byte_limit_ = bytes; }
 
+  // The time from a request's first byte to its last (line, headers and body); past it
+  // the request fails and the connection closes (slowloris guard).
+  void set_request_deadline(std::chrono::milliseconds d) { request_deadline_ = d; }
+  // Lingering close after a refused body: at most this many bytes, this long.
+  void set_linger(std::size_t bytes, std::chrono::milliseconds time) {
+    linger_bytes_ = bytes;
+    linger_time_ = time;
+  }
+  // Raises the listen backlog (after bind).
+  void widen_backlog(int backlog);
+
 private:
   bool process_and_close_socket(socket_t sock) override;
+  void linger_close(int sock) const;
+  std::chrono::milliseconds request_deadline_{5000};
+  std::size_t linger_bytes_ = 16u << 20;
+  std::chrono::milliseconds linger_time_{2000};
   std::function<bool(const httplib::Request&)> range_filter_;
   std::size_t request_byte_limit_ = static_cast<std::size_t>(-1);
   std::atomic<bool> stopping_{false};

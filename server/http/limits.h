@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <string>
 
 namespace hexplan::http {
 
@@ -12,6 +14,13 @@ struct Limits {
   std::size_t max_body_bytes = 1u << 20;  // bytes; larger bodies get 413
   std::size_t max_head_bytes = 64u << 10; // bytes of request line and headers together
   int max_json_depth = 32;                // nesting levels; deeper bodies get 400
+  // A request (line, headers and body) must arrive within this time of its first byte.
+  std::chrono::milliseconds request_deadline{5000};
+  // After refusing a body unread: read and drop at most this much, this long, before the
+  // close, so the client reads the refusal rather than a connection reset.
+  std::size_t linger_bytes = 16u << 20;
+  std::chrono::milliseconds linger_time{2000};
+  int listen_backlog = 128;               // pending connections the kernel queues
   int max_threads = 48;                   // HTTP worker threads: streams + API + idle keep-alive
   int max_streams = 28;                   // open SSE streams; the next one gets 503 at once
   // Runs
@@ -38,6 +47,16 @@ struct Limits {
   std::chrono::seconds heartbeat{2};         // an idle stream sends a comment this often
   // Maps
   std::size_t max_user_maps = 1000;  // saved maps in the user maps folder
+
+  // Controls: how long pause and cancel wait for the iteration in progress to end before
+  // answering 202 (the run then pauses, or ends cancelled, at that iteration's end).
+  std::chrono::milliseconds control_wait{2000};
+
+  // Tests only: called at named points of a run's life (run id, point), on the thread that
+  // reaches them, so a test can make a race happen in a chosen order. Points: "resumed"
+  // (resume() has set the run running, before it wakes the worker), "last_iteration" (the
+  // worker's iteration ended the run, plan lock held, before the run is marked ended).
+  std::function<void(const std::string&, const char*)> test_hook;
 };
 
 }  // namespace hexplan::http

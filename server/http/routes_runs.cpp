@@ -63,9 +63,12 @@ void add_run_routes(Context& ctx) {
   http.Delete(R"(/api/runs/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const auto run = ctx.runs.get(req.matches[1]);
     run->cancel();
-    // 202 when an unusually long iteration is still going: the run ends at its end.
-    const bool ended = run->ended();
-    send_json(res, ended ? 200 : 202, {{"id", run->id()}, {"status", run_status_name(run->status())}});
+    // 202 when an unusually long iteration is still going: the run ends cancelled at its end.
+    const RunStatus status = run->status();
+    const bool ended = status != RunStatus::Running && status != RunStatus::Paused;
+    json body = {{"id", run->id()}, {"status", run_status_name(status)}};
+    if (!ended) body["cancel_pending"] = true;
+    send_json(res, ended ? 200 : 202, body);
   }));
   http.Post(R"(/api/runs/([^/]+)/step)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const auto run = ctx.runs.get(req.matches[1]);
@@ -75,8 +78,11 @@ void add_run_routes(Context& ctx) {
   http.Post(R"(/api/runs/([^/]+)/pause)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const auto run = ctx.runs.get(req.matches[1]);
     expect_no_fields(req, ctx.limits);
-    run->pause();
-    send_json(res, 200, run->summary());
+    // 202 when the iteration in progress outlasts the wait: the run pauses at its end.
+    const bool paused = run->pause();
+    json body = run->summary();
+    if (!paused) body["pause_pending"] = true;
+    send_json(res, paused ? 200 : 202, body);
   }));
   http.Post(R"(/api/runs/([^/]+)/resume)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const auto run = ctx.runs.get(req.matches[1]);

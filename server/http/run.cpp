@@ -6,7 +6,6 @@ namespace hexplan::http {
 
 namespace {
 double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
-constexpr auto kControlWait = std::chrono::seconds(2);  // bound on pause/resume acknowledgement
 constexpr auto kSlice = std::chrono::milliseconds(5);   // iterations per plan-lock hold
 }  // namespace
 
@@ -110,8 +109,22 @@ void Run::publish_progress_locked() {
 void Run::end_locked() {
   if (ended_) return;
   ended_ = true;
+  bool cancel_accepted = false;
+  {
+    // From here on a cancel is no longer accepted (cancel() waits for the end instead).
+    std::lock_guard<std::mutex> sl(state_mu_);
+    ending_ = true;
+    cancel_accepted = cancel_;
+  }
   events_.flush_updates();
   final_plan_ = run_->plan();
+  if (cancel_accepted && final_plan_.result.status != PlanStatus::Cancelled) {
+    // The cancel came during the iteration that ended the run: it still ends cancelled
+    // (the client was told its cancel was accepted); the plan is what that iteration left.
+    final_plan_.result.status = PlanStatus::Cancelled;
+    final_plan_.result.reason = "cancelled (during the iteration that would have ended the run: " +
+                                final_plan_.result.reason + ")";
+  }
   final_root_ = run_->search_root() == kNoNode ? json(nullptr) : json(run_->search_root());
   auto plan_json = std::make_shared<const json>(io::plan_to_json(final_plan_));
   const json result = io::result_to_json(final_plan_.result);
@@ -141,6 +154,10 @@ void Run::cancel_locked() {
 void Run::fail_locked(const char* what) {
   std::fprintf(stderr, "hexplan serve: run %s failed: %s\n", id_.c_str(), what);
   ended_ = true;
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    ending_ = true;
+  }
   json result = nullptr;
   try {
     if (run_) result = io::result_to_json(run_->plan().result);
@@ -184,10 +201,16 @@ void Run::worker_body() {
         publish_progress_locked();
         log_.flush_now();
         pl.unlock();
+        // Parked: whenever pause_ holds, the status says Paused, re-checked on every
+        // wake-up (a resume followed at once by a pause may come before this thread runs).
         std::unique_lock<std::mutex> sl(state_mu_);
-        if (pause_) status_ = RunStatus::Paused;
-        state_cv_.notify_all();
-        state_cv_.wait(sl, [&] { return !pause_ || cancel_; });
+        while (pause_ && !cancel_) {
+          if (status_ == RunStatus::Running) {
+            status_ = RunStatus::Paused;
+            state_cv_.notify_all();
+          }
+          state_cv_.wait(sl);
+        }
         continue;
       }
       const auto slice_end = Clock::now() + kSlice;
@@ -195,7 +218,10 @@ void Run::worker_body() {
       do {
         more = iterate_locked(false);
       } while (more && !cancel_ && !pause_ && Clock::now() < slice_end);
-      if (!more) return end_locked();
+      if (!more) {
+        hook("last_iteration");
+        return end_locked();
+      }
       const auto now = Clock::now();
       if (now - last_flush >= limits_.batch_interval) {
         events_.flush_updates();
@@ -226,18 +252,22 @@ std::unique_lock<std::mutex> Run::lock_plan() const {
 
 // ---- controls ----
 
+void Run::hook(const char* point) const {
+  if (limits_.test_hook) limits_.test_hook(id_, point);
+}
+
 void Run::cancel() {
-  cancel_ = true;
   {
     std::unique_lock<std::mutex> sl(state_mu_);
     touched_ = Clock::now();
+    const auto ended_now = [&] { return status_ != RunStatus::Running && status_ != RunStatus::Paused; };
+    if (ended_now()) return;
+    if (!ending_) cancel_ = true;  // accepted: the run ends cancelled (end_locked reads it)
     // Whoever iterates the run (its worker, paused or not, or a step request) sees cancel_
     // at the next iteration boundary and ends the run there; wait for that, bounded.
-    if (worker_running_ || stepping_) {
+    if (worker_running_ || stepping_ || ending_) {
       state_cv_.notify_all();  // wakes a paused worker
-      state_cv_.wait_for(sl, kControlWait, [&] {
-        return status_ != RunStatus::Running && status_ != RunStatus::Paused;
-      });
+      state_cv_.wait_for(sl, limits_.control_wait, ended_now);
       return;
     }
   }
@@ -246,14 +276,18 @@ void Run::cancel() {
   if (!ended_) cancel_locked();
 }
 
-void Run::pause() {
+bool Run::pause() {
   std::unique_lock<std::mutex> sl(state_mu_);
   touched_ = Clock::now();
   if (status_ != RunStatus::Running && status_ != RunStatus::Paused)
     throw conflict("run " + id_ + " has ended (" + run_status_name(status_) + ")");
-  if (status_ == RunStatus::Paused) return;
+  if (status_ == RunStatus::Paused) return true;
   pause_ = true;
-  state_cv_.wait_for(sl, kControlWait, [&] { return status_ != RunStatus::Running; });
+  state_cv_.notify_all();  // a worker parked by an earlier pause re-checks and shows Paused
+  state_cv_.wait_for(sl, limits_.control_wait, [&] { return status_ != RunStatus::Running; });
+  if (status_ != RunStatus::Running && status_ != RunStatus::Paused)
+    throw conflict("run " + id_ + " has ended (" + run_status_name(status_) + ")");
+  return status_ == RunStatus::Paused;
 }
 
 void Run::resume() {
@@ -262,14 +296,15 @@ void Run::resume() {
   if (status_ != RunStatus::Running && status_ != RunStatus::Paused)
     throw conflict("run " + id_ + " has ended (" + run_status_name(status_) + ")");
   if (stepping_) throw conflict("run " + id_ + " is in a step request; resume when it returns");
+  pause_ = false;  // also withdraws a pause still waiting for a long iteration
   if (status_ == RunStatus::Running) return;
-  pause_ = false;
   status_ = RunStatus::Running;
   if (!worker_.joinable()) {
     worker_running_ = true;
     worker_ = std::thread(&Run::worker_loop, this);
   }
   sl.unlock();
+  hook("resumed");
   state_cv_.notify_all();
 }
 
@@ -318,6 +353,15 @@ json Run::step(int n) {
   }
   state_cv_.notify_all();
   return out;
+}
+
+void Run::request_cancel() {
+  {
+    std::lock_guard<std::mutex> sl(state_mu_);
+    if ((status_ != RunStatus::Running && status_ != RunStatus::Paused) || ending_) return;
+    cancel_ = true;
+  }
+  state_cv_.notify_all();
 }
 
 void Run::shutdown() {

@@ -42,14 +42,21 @@ public:
   // request, the plan (finished runs) and the tree (while the run holds it).
   json summary(bool with_plan = false, bool with_tree = false) const;
 
-  // Any state; a no-op on an ended run. Returns once the run has ended, or after 2 s
-  // when the current iteration is still going (the run then ends at that iteration's end).
+  // Any state; a no-op on an ended run. Returns once the run has ended, or after
+  // Limits::control_wait when the current iteration is still going. Once a cancel is
+  // accepted (the run had not ended) the run ends `cancelled`, whatever that iteration does.
   void cancel();
-  void pause();   // 409 on an ended run; a no-op on a paused one
-  void resume();  // 409 on an ended run or during a step request
+  // 409 on an ended run; a no-op on a paused one. True once the run is paused; false when
+  // the current iteration outlasted Limits::control_wait (the run pauses at its end).
+  bool pause();
+  // 409 on an ended run or during a step request; a no-op on a running run (it also
+  // withdraws a pause still waiting for its iteration to end).
+  void resume();
   // Advances a paused run by n iterations on the calling thread (409 when running, ended
   // or already stepping). Returns {id, status, iterations_done, progress}.
   json step(int n);
+  // Asks the run to end cancelled at its next iteration boundary, without waiting.
+  void request_cancel();
   // Ends the run for a server stop (cancelled) and joins its worker.
   void shutdown();
 
@@ -78,6 +85,7 @@ private:
   void fail_locked(const char* what);    // an exception from the planner (a bug)
   void publish_progress_locked();        // refreshes the cached progress, logs `progress`
   void cancel_locked();                  // ends the run as cancelled (plan lock held)
+  void hook(const char* point) const;    // Limits::test_hook, when set
 
   const std::string id_;
   const Limits& limits_;
@@ -105,10 +113,19 @@ private:
   json final_root_ = nullptr;            // the search root at the end (snapshots after release)
 
   // State lock (taken after the plan lock, never before it): status, flags, cached views.
+  // The state machine: status_ Running <-> Paused, then one of the ended states, for good.
+  //  - only the worker turns Running into Paused, and only while pause_ is set: it re-checks
+  //    pause_ every time it wakes, so a pause that arrives before it has woken from the last
+  //    one is never lost (a parked worker always shows Paused);
+  //  - resume clears pause_ and turns Paused into Running; pause sets pause_; both under
+  //    state_mu_, both wake the worker;
+  //  - cancel_ is set under state_mu_ and only while the run has not begun to end
+  //    (ending_), so an accepted cancel always ends the run `cancelled`.
   mutable std::mutex state_mu_;
   std::condition_variable state_cv_;
   RunStatus status_ = RunStatus::Paused;
   bool stepping_ = false;
+  bool ending_ = false;                  // end_locked() has decided how the run ends
   bool worker_running_ = false;          // the worker thread is alive (iterating or paused)
   json progress_;                        // the latest progress object
   json result_ = nullptr;                // the result once ended

@@ -1,24 +1,35 @@
 #include "http/run_manager.h"
 
+#include <sys/random.h>
+
+#include <cerrno>
+#include <cstdio>
 #include <vector>
 
 namespace hexplan::http {
 
 namespace {
-// "r12" -> 12; 0 when malformed.
-std::uint64_t number_of(const std::string& id) {
-  if (id.size() < 2 || id.size() > 20 || id[0] != 'r') return 0;
-  std::uint64_t n = 0;
-  for (std::size_t i = 1; i < id.size(); ++i) {
-    if (id[i] < '0' || id[i] > '9') return 0;
-    n = n * 10 + static_cast<std::uint64_t>(id[i] - '0');
+// A run id: "r" and 16 hex digits of the operating system's randomness (getrandom), so
+// ids cannot be guessed from one another and do not repeat after a restart. Ids are not
+// part of planning: the plan of a run depends only on its request and seed.
+std::string random_run_id() {
+  std::uint64_t bits = 0;
+  std::size_t got = 0;
+  while (got < sizeof bits) {
+    const ssize_t n = ::getrandom(reinterpret_cast<char*>(&bits) + got, sizeof bits - got, 0);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error("getrandom failed: no source of run ids");
+    got += static_cast<std::size_t>(n);
   }
-  return n;
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "r%016llx", static_cast<unsigned long long>(bits));
+  return buf;
 }
 }  // namespace
 
 std::shared_ptr<Run> RunManager::create(RunSpec spec) {
   std::uint64_t number = 0;
+  std::string id;
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (shut_down_) throw ApiError(503, "unavailable", "the server is stopping");
@@ -31,10 +42,13 @@ std::shared_ptr<Run> RunManager::create(RunSpec spec) {
                          std::to_string(limits_.max_active_runs) + "); cancel one or wait for one to finish");
     number = next_++;
     ++creating_;
+    do {
+      id = random_run_id();
+    } while (find_locked(id) || (id_taken_ && id_taken_(id)));
   }
   std::shared_ptr<Run> run;
   try {
-    run = std::make_shared<Run>("r" + std::to_string(number), std::move(spec), limits_);
+    run = std::make_shared<Run>(id, std::move(spec), limits_);
   } catch (const std::invalid_argument& e) {
     std::lock_guard<std::mutex> lock(mu_);
     --creating_;
@@ -53,10 +67,15 @@ std::shared_ptr<Run> RunManager::create(RunSpec spec) {
 std::shared_ptr<Run> RunManager::get(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
   housekeeping_locked();
-  auto it = runs_.find(number_of(id));
-  if (it == runs_.end()) throw not_found("no run \"" + id + "\" (runs are kept " +
-                                         std::to_string(limits_.finished_ttl.count() / 60) + " minutes after they end)");
-  return it->second;
+  if (auto run = find_locked(id)) return run;
+  throw not_found("no run \"" + id + "\" (runs are kept " + std::to_string(limits_.finished_ttl.count() / 60) +
+                  " minutes after they end)");
+}
+
+std::shared_ptr<Run> RunManager::find_locked(const std::string& id) const {
+  for (const auto& [n, run] : runs_)
+    if (run->id() == id) return run;
+  return nullptr;
 }
 
 json RunManager::list() {
@@ -84,8 +103,9 @@ int RunManager::active() const {
 
 void RunManager::housekeeping_locked() {
   const auto now = Run::Clock::now();
-  // Abandoned paused runs end: no request about them for idle_ttl and no stream watching
-  // (cancel is immediate: nothing iterates a paused run).
+  // Abandoned paused runs end: no request about them for idle_ttl and no stream watching.
+  // A paused run's worker is parked, so its cancel is immediate (it never waits out
+  // control_wait: no iteration is in progress).
   for (const auto& [n, run] : runs_)
     if (run->status() == RunStatus::Paused && run->streams() == 0 && now - run->last_touched() > limits_.idle_ttl)
       run->cancel();
@@ -120,6 +140,7 @@ void RunManager::shutdown() {
     shut_down_ = true;
     for (const auto& [n, run] : runs_) runs.push_back(run);
   }
+  for (const auto& r : runs) r->request_cancel();  // every run stops at once, not one after another
   for (const auto& r : runs) {
     r->shutdown();
     r->log().wake_all();

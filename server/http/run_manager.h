@@ -1,6 +1,6 @@
 #pragma once
 // The runs of the server: creates them (at most Limits::max_active_runs not yet ended:
-// the next gets 429), finds them by id ("r1", "r2", ... per server process), lists them,
+// the next gets 429), finds them by id (random, see random_run_id), lists them,
 // and keeps ended runs for a bounded time and count (dropping their search trees first
 // when the trees held exceed Limits::retained_tree_nodes). A paused run nobody touches (no
 // request, no open stream) for Limits::idle_ttl is cancelled, so abandoned step-mode runs
@@ -8,6 +8,7 @@
 // Bookkeeping runs lazily on create/get/list.
 #include "http/run.h"
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -28,9 +29,12 @@ public:
 
   // Cancels every run and joins its worker (server stop).
   void shutdown();
+  // Ids that must not be handed out again (e.g. runs kept on disk from earlier processes).
+  void set_id_taken(std::function<bool(const std::string&)> taken) { id_taken_ = std::move(taken); }
 
 private:
   void housekeeping_locked();
+  std::shared_ptr<Run> find_locked(const std::string& id) const;
 
   const Limits& limits_;
   mutable std::mutex mu_;
@@ -38,6 +42,7 @@ private:
   std::uint64_t next_ = 1;
   int creating_ = 0;  // runs being built outside the lock (they count against the cap)
   bool shut_down_ = false;
+  std::function<bool(const std::string&)> id_taken_;
 };
 
 }  // namespace hexplan::http

@@ -8,6 +8,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
@@ -50,13 +51,23 @@ int serve_command(const Argv& argv) {
     return 1;
   }
   std::atomic<bool> done{false};
+  std::thread stopper;  // runs server.stop(), joined once run() has returned
   std::thread signals([&] {
     const timespec tick{0, 100 * 1000 * 1000};
     while (!done) {
       const int sig = sigtimedwait(&stop_signals, nullptr, &tick);
       if (sig == SIGINT || sig == SIGTERM) {
         std::fprintf(stderr, "hexplan serve: stopping (%s)\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
-        server.stop();
+        // The stop is bounded whatever clients and runs do: what has not ended after
+        // 1.5 s (a map still being built, an iteration still going, a handler stuck in
+        // one) is abandoned. Nothing is lost: saved maps and plans are written atomically.
+        stopper = std::thread([&server] { server.stop(); });
+        for (int i = 0; i < 30 && !done; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (!done) {
+          std::fprintf(stderr, "hexplan serve: stopped (abandoning work still in progress)\n");
+          std::fflush(nullptr);
+          std::_Exit(0);
+        }
         return;
       }
     }
@@ -66,6 +77,7 @@ int serve_command(const Argv& argv) {
   server.run();
   done = true;
   signals.join();
+  if (stopper.joinable()) stopper.join();
   server.stop();
   std::fprintf(stderr, "hexplan serve: stopped\n");
   return 0;

@@ -55,6 +55,9 @@ Server::Server(ServerConfig config)
   http_.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   http_.set_payload_max_length(lim.max_body_bytes);
   http_.set_request_byte_limit(lim.max_body_bytes + lim.max_head_bytes);
+  http_.set_request_deadline(lim.request_deadline);
+  http_.set_linger(lim.linger_bytes, lim.linger_time);
+  http_.set_socket_options(exclusive_socket_options);
   http_.set_read_timeout(2, 0);
   http_.set_write_timeout(2, 0);
   http_.set_keep_alive_timeout(2);
@@ -112,6 +115,7 @@ int Server::bind() {
   if (port_ <= 0)
     throw std::runtime_error("cannot listen on " + config_.host + ":" + std::to_string(config_.port) +
                              " (in use, or not an address of this machine)");
+  http_.widen_backlog(config_.limits.listen_backlog);
   return port_;
 }
 

@@ -185,6 +185,37 @@ RawReply raw_request(int port, const std::string& bytes, std::chrono::millisecon
   return out;
 }
 
+std::vector<Reply> pipelined(int port, const std::string& bytes, std::size_t count, std::chrono::milliseconds timeout) {
+  std::vector<Reply> out;
+  const int fd = connect_to(port);
+  if (fd < 0) return out;
+  send_all(fd, bytes);
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  std::string buf;
+  while (out.size() < count) {
+    const std::size_t head_end = buf.find("\r\n\r\n");
+    if (head_end != std::string::npos) {
+      const std::string head = buf.substr(0, head_end + 2);
+      std::size_t length = 0;
+      const auto p = head.find("Content-Length: ");
+      if (p != std::string::npos) length = std::stoul(head.substr(p + 16));
+      if (buf.size() >= head_end + 4 + length) {
+        Reply r;
+        if (head.rfind("HTTP/1.1 ", 0) == 0) r.status = std::stoi(head.substr(9, 3));
+        r.body = buf.substr(head_end + 4, length);
+        r.json_body = json::parse(r.body, nullptr, false);
+        out.push_back(std::move(r));
+        buf.erase(0, head_end + 4 + length);
+        continue;
+      }
+    }
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0 || read_some(fd, buf, static_cast<int>(left.count())) <= 0) break;
+  }
+  ::close(fd);
+  return out;
+}
+
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (true) {

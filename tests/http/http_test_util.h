@@ -72,6 +72,11 @@ struct RawReply {
 };
 RawReply raw_request(int port, const std::string& bytes, std::chrono::milliseconds wait = 1500ms);
 
+// Sends `bytes` (several requests, pipelined) on one connection and reads `count` whole
+// responses (each framed by its Content-Length), or fewer when `timeout` passes or the
+// server closes.
+std::vector<Reply> pipelined(int port, const std::string& bytes, std::size_t count, std::chrono::milliseconds timeout);
+
 // Polls `pred` every 10 ms until it holds or `timeout` passes.
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 
