@@ -208,7 +208,9 @@ bool HardenedServer::process_and_close_socket(socket_t sock) {
       const bool ok = process_request(strm, count == 1 || stopping_, connection_closed, [this](httplib::Request& req) {
         if (!req.ranges.empty() && !(range_filter_ && req.ranges.size() == 1 && range_filter_(req))) req.ranges.clear();
       });
-      if (!ok || conn.close_after) linger = true;
+      // Only a refused body lingers (a request that timed out or could not be parsed has
+      // nothing the client waits to read).
+      linger = conn.close_after;
       if (!ok || connection_closed || conn.close_after) break;
     }
   } catch (...) {

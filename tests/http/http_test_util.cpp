@@ -216,6 +216,9 @@ std::vector<Reply> pipelined(int port, const std::string& bytes, std::size_t cou
   return out;
 }
 
+int connect_raw(int port) { return connect_to(port); }
+bool send_raw(int fd, const std::string& bytes) { return send_all(fd, bytes); }
+
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (true) {

@@ -77,6 +77,11 @@ RawReply raw_request(int port, const std::string& bytes, std::chrono::millisecon
 // server closes.
 std::vector<Reply> pipelined(int port, const std::string& bytes, std::size_t count, std::chrono::milliseconds timeout);
 
+// A plain loopback TCP connection to the server (-1 on failure), and a blocking send of
+// all bytes (false once the peer has closed or reset).
+int connect_raw(int port);
+bool send_raw(int fd, const std::string& bytes);
+
 // Polls `pred` every 10 ms until it holds or `timeout` passes.
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 
