@@ -201,13 +201,12 @@ bool HardenedServer::process_and_close_socket(socket_t sock) {
       // The whole request (line, headers, body) must arrive within the deadline from its
       // first byte: a client sending a byte a second cannot hold this thread for long.
       strm.set_deadline(Clock::now() + request_deadline_);
-      // httplib cuts every response to the request's Range, error bodies included (a
-      // multi-range request even gets a multipart error): ranges stay only where the
-      // filter allows them; the pre-routing guard answers the others 416, whole.
+      // httplib would cut every response to the request's Range, error bodies included
+      // (a multi-range request even gets a multipart error): it never sees a range; the
+      // static route serves one itself and answers the others 416, whole.
       // (Only reads see the deadline: a long response, e.g. an event stream, is not cut.)
-      const bool ok = process_request(strm, count == 1 || stopping_, connection_closed, [this](httplib::Request& req) {
-        if (!req.ranges.empty() && !(range_filter_ && req.ranges.size() == 1 && range_filter_(req))) req.ranges.clear();
-      });
+      const bool ok = process_request(strm, count == 1 || stopping_, connection_closed,
+                                      [](httplib::Request& req) { req.ranges.clear(); });
       // Only a refused body lingers (a request that timed out or could not be parsed has
       // nothing the client waits to read).
       linger = conn.close_after;

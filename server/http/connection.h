@@ -39,8 +39,6 @@ public:
   // Tells idle connections and stream loops to end; call before stop().
   void begin_stop() { stopping_ = true; }
   bool stopping() const { return stopping_; }
-  // Which requests may be answered with a part (a single Range); none without a filter.
-  void set_range_filter(std::function<bool(const httplib::Request&)> filter) { range_filter_ = std::move(filter); }
   // Bytes one request (head and body) may take from its connection; past it the request
   // fails and the connection closes. httplib bounds each header line and the body, not
   // the number of header lines: this bounds the memory a request can hold.
@@ -63,7 +61,6 @@ private:
   std::chrono::milliseconds request_deadline_{5000};
   std::size_t linger_bytes_ = 16u << 20;
   std::chrono::milliseconds linger_time_{2000};
-  std::function<bool(const httplib::Request&)> range_filter_;
   std::size_t request_byte_limit_ = static_cast<std::size_t>(-1);
   std::atomic<bool> stopping_{false};
 };

@@ -10,7 +10,7 @@ ApiError bad_request(const std::string& message, const std::string& field) {
 ApiError invalid_field(const std::string& field, const std::string& message) {
   return ApiError(400, "invalid_field", field.empty() ? message : field + ": " + message, field);
 }
-ApiError invalid_field(const io::InputError& e) { return ApiError(400, "invalid_field", e.what(), e.field()); }
+ApiError invalid_field(const io::InputError& e) { return ApiError(400, "invalid_field", e.message(), e.field()); }
 ApiError not_found(const std::string& message) { return ApiError(404, "not_found", message); }
 ApiError conflict(const std::string& message) { return ApiError(409, "conflict", message); }
 ApiError unprocessable(const std::string& field, const std::string& message) {
@@ -32,7 +32,7 @@ void send_error(httplib::Response& res, int status, const std::string& code, con
   send_json(res, status, {{"error", err}});
 }
 
-void send_error(httplib::Response& res, const ApiError& e) { send_error(res, e.status(), e.code(), e.what(), e.field()); }
+void send_error(httplib::Response& res, const ApiError& e) { send_error(res, e.status(), e.code(), e.message(), e.field()); }
 
 namespace {
 void log_internal(const httplib::Request& req, const char* what) {

@@ -20,15 +20,18 @@ using io::json;
 class ApiError : public std::runtime_error {
 public:
   ApiError(int status, std::string code, const std::string& message, std::string field = {})
-      : std::runtime_error(message), status_(status), code_(std::move(code)), field_(std::move(field)) {}
+      : std::runtime_error(message), status_(status), code_(std::move(code)), field_(std::move(field)), message_(message) {}
   int status() const { return status_; }
   const std::string& code() const { return code_; }
   const std::string& field() const { return field_; }
+  // The whole message (what() stops at a NUL a client may have sent, e.g. in a name).
+  const std::string& message() const { return message_; }
 
 private:
   int status_;
   std::string code_;
   std::string field_;
+  std::string message_;
 };
 
 // The common errors, by docs/api.md's table.

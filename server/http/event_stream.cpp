@@ -25,6 +25,7 @@ struct StreamState {
   bool first = true;
   Clock::time_point next_flush = Clock::now();
   Clock::time_point last_write = Clock::now();
+  Clock::time_point last_event = Clock::now();  // the last snapshot or batch sent
 };
 
 // A decimal Last-Event-ID (header, or ?last_event_id= for clients that cannot set it).
@@ -87,7 +88,7 @@ void serve_events(const httplib::Request& req, httplib::Response& res, std::shar
             if (!write(sink, message(seq, event, st->first))) return false;
             st->first = st->need_snapshot = false;
             st->cursor = seq;
-            st->last_write = Clock::now();
+            st->last_write = st->last_event = Clock::now();
             st->next_flush = st->last_write + limits.batch_interval;
             return true;
           }
@@ -111,10 +112,11 @@ void serve_events(const httplib::Request& req, httplib::Response& res, std::shar
               if (!write(sink, message(last, events, st->first))) return false;
               st->first = false;
               st->cursor = last;
-              st->last_write = now;
+              st->last_write = st->last_event = now;
               st->next_flush = now + limits.batch_interval;
               return true;
             case EventLog::Read::Nothing:
+              if (now - st->last_event >= limits.stream_idle) return false;  // frees the slot
               if (now - st->last_write >= limits.heartbeat) {
                 if (!write(sink, ":\n\n")) return false;  // a comment: keeps idle proxies and clients awake
                 st->last_write = now;

@@ -45,6 +45,10 @@ struct Limits {
   std::size_t finished_log_bytes = 4u << 20;
   std::size_t max_batch_bytes = 1u << 20;    // one SSE message carries at most this much
   std::chrono::seconds heartbeat{2};         // an idle stream sends a comment this often
+  // A stream that has had no event to send for this long is closed (a paused run, say):
+  // a client that never reads would otherwise hold its slot forever. An EventSource
+  // reconnects by itself with Last-Event-ID and goes on with no gap.
+  std::chrono::milliseconds stream_idle{60000};
   // Maps
   std::size_t max_user_maps = 1000;  // saved maps in the user maps folder
 

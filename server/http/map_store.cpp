@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdio>
 
 namespace hexplan::http {
 
@@ -57,6 +58,26 @@ std::string description_of(const fs::path& path) {
   return {};
 }
 
+// Size and modification time (ns) of a regular file; false when it is not one.
+bool file_stamp(const fs::path& path, std::uintmax_t& size, std::int64_t& mtime_ns) {
+  struct stat st {};
+  if (::lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
+  size = static_cast<std::uintmax_t>(st.st_size);
+  mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+  return true;
+}
+
+const std::vector<std::pair<std::string, std::string>>& builtin_descriptions() {
+  // Built-in maps never change while the server runs: read once.
+  static const std::vector<std::pair<std::string, std::string>> list = [] {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const std::string& n : io::builtin_map_names())
+      out.emplace_back(n, description_of(io::builtin_maps_dir() / (n + ".json")));
+    return out;
+  }();
+  return list;
+}
+
 }  // namespace
 
 void check_map_name(const std::string& name, const std::string& field) {
@@ -87,14 +108,77 @@ std::vector<std::string> MapStore::user_names() const {
   return names;
 }
 
+void MapStore::load_index_locked() const {
+  if (index_loaded_) return;
+  index_loaded_ = true;
+  std::error_code ec;
+  const fs::path path = user_dir_ / ".index.json";
+  if (!fs::is_regular_file(path, ec)) return;
+  try {
+    const json j = io::parse_json(io::read_file(path), ".index.json");
+    if (!j.is_object()) return;
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      const json& e = it.value();
+      if (!io::valid_map_name(it.key()) || !e.is_object()) continue;
+      IndexEntry entry;
+      entry.size = e.value("size", std::uintmax_t{0});
+      entry.mtime_ns = e.value("mtime_ns", std::int64_t{0});
+      entry.description = e.value("description", std::string());
+      index_[it.key()] = std::move(entry);
+    }
+  } catch (const std::exception&) {
+    index_.clear();  // a broken index is rebuilt from the maps
+  }
+}
+
+void MapStore::write_index_locked() const {
+  json j = json::object();
+  for (const auto& [name, e] : index_) j[name] = {{"size", e.size}, {"mtime_ns", e.mtime_ns}, {"description", e.description}};
+  try {
+    write_durably(user_dir_ / ".index.json", dump_json(j) + "\n");
+  } catch (const std::exception&) {
+    // The index only saves work: without it the next listing parses the maps again.
+  }
+}
+
+std::string MapStore::indexed_description(const std::string& name, bool& index_changed) const {
+  std::uintmax_t size = 0;
+  std::int64_t mtime = 0;
+  if (!file_stamp(user_path(name), size, mtime)) return {};
+  auto it = index_.find(name);
+  if (it != index_.end() && it->second.size == size && it->second.mtime_ns == mtime) return it->second.description;
+  IndexEntry e{size, mtime, description_of(user_path(name))};
+  index_[name] = e;
+  index_changed = true;
+  return e.description;
+}
+
 json MapStore::list() const {
   json out = json::array();
-  const auto builtin = io::builtin_map_names();
-  for (const std::string& n : builtin)
-    out.push_back({{"name", n}, {"builtin", true}, {"description", description_of(io::builtin_maps_dir() / (n + ".json"))}});
-  for (const std::string& n : user_names())
-    if (!std::binary_search(builtin.begin(), builtin.end(), n))
-      out.push_back({{"name", n}, {"builtin", false}, {"description", description_of(user_path(n))}});
+  std::vector<std::string> builtin;  // sorted, as builtin_map_names()
+  for (const auto& [n, d] : builtin_descriptions()) {
+    out.push_back({{"name", n}, {"builtin", true}, {"description", d}});
+    builtin.push_back(n);
+  }
+  const auto names = user_names();
+  std::lock_guard<std::mutex> lock(index_mu_);
+  load_index_locked();
+  bool changed = false;
+  for (const std::string& n : names)
+    if (!std::binary_search(builtin.begin(), builtin.end(), n)) out.push_back({{"name", n}, {"builtin", false}, {"description", indexed_description(n, changed)}});
+  // Entries of maps that are gone.
+  for (auto it = index_.begin(); it != index_.end();) {
+    if (!std::binary_search(names.begin(), names.end(), it->first)) {
+      it = index_.erase(it);
+      changed = true;
+    } else {
+      ++it;
+    }
+  }
+  if (changed) {
+    std::error_code ec;
+    if (fs::is_directory(user_dir_, ec)) write_index_locked();
+  }
   return out;
 }
 
@@ -106,7 +190,18 @@ std::optional<MapSpec> MapStore::find(const std::string& name, const std::string
     path = user_path(name);
     if (!fs::is_regular_file(fs::symlink_status(path, ec))) return std::nullopt;
   }
-  MapSpec m = io::map_from_json(io::parse_json(io::read_file(path), name), field);
+  MapSpec m;
+  try {
+    m = io::map_from_json(io::parse_json(io::read_file(path), name), field);
+  } catch (const io::InputError& e) {
+    // The request was fine; the file the server holds is not (edited by hand, a disk
+    // fault): a server-side error, naming the map and what to do, never the client's 400.
+    std::fprintf(stderr, "hexplan serve: saved map %s is corrupt: %s\n", path.c_str(), e.what());
+    throw ApiError(500, "corrupt_map",
+                   "the " + std::string(is_builtin(name) ? "built-in" : "saved") + " map \"" + name +
+                       "\" cannot be read (its file is corrupt); replace it with PUT /api/maps/" + name +
+                       " or delete it with DELETE /api/maps/" + name);
+  }
   if (m.name.empty()) m.name = name;
   return m;
 }
@@ -124,10 +219,36 @@ bool MapStore::save(const std::string& name, MapSpec map) {
     throw conflict("\"" + name + "\" exists in the user maps folder and is not a map file");
   if (!exists && user_names().size() >= limits_.max_user_maps)
     throw unprocessable("name", "the user maps folder already holds " + std::to_string(limits_.max_user_maps) +
-                                    " maps (the limit); replace or delete one");
+                                    " maps (the limit); replace or delete one (DELETE /api/maps/{name})");
   map.name = name;
-  write_durably(path, io::map_to_json(map).dump(1) + "\n");
+  write_durably(path, dump_json(io::map_to_json(map)) + "\n");  // compact: about the size of the body
+  std::lock_guard<std::mutex> il(index_mu_);
+  load_index_locked();
+  IndexEntry e;
+  e.description = map.description;
+  if (file_stamp(path, e.size, e.mtime_ns)) {
+    index_[name] = e;
+    write_index_locked();
+  }
   return !exists;
+}
+
+void MapStore::remove(const std::string& name) {
+  check_map_name(name, "name");
+  if (is_builtin(name)) throw conflict("\"" + name + "\" is a built-in map; built-in maps cannot be deleted");
+  std::lock_guard<std::mutex> lock(write_mu_);
+  const fs::path path = user_path(name);
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(path, ec))) throw not_found("no saved map \"" + name + "\" (see GET /api/maps)");
+  if (::unlink(path.c_str()) != 0) throw std::runtime_error("cannot delete " + path.string());
+  const int dir = ::open(user_dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dir >= 0) {
+    ::fsync(dir);
+    ::close(dir);
+  }
+  std::lock_guard<std::mutex> il(index_mu_);
+  load_index_locked();
+  if (index_.erase(name)) write_index_locked();
 }
 
 }  // namespace hexplan::http

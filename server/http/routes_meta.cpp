@@ -33,6 +33,11 @@ void add_meta_routes(Context& ctx) {
     const bool created = ctx.maps.save(name, map);
     send_json(res, created ? 201 : 200, {{"name", name}, {"builtin", false}});
   }));
+  http.Delete(R"(/api/maps/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    const std::string name = req.matches[1];
+    ctx.maps.remove(name);
+    send_json(res, 200, {{"name", name}, {"deleted", true}});
+  }));
   http.Post("/api/maps/random", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     send_json(res, 200, io::map_to_json(parse_random_map(parse_body(req, ctx.limits, true))));
   }));

@@ -22,7 +22,7 @@ const std::vector<RouteMethods>& api_routes() {
       {std::regex("/api/params"), "GET"},
       {std::regex("/api/maps"), "GET"},
       {std::regex("/api/maps/random"), "GET, PUT, POST"},
-      {std::regex("/api/maps/[^/]+"), "GET, PUT"},
+      {std::regex("/api/maps/[^/]+"), "GET, PUT, DELETE"},
       {std::regex("/api/runs"), "GET, POST"},
       {std::regex("/api/runs/[^/]+"), "GET, DELETE"},
       {std::regex("/api/runs/[^/]+/(step|pause|resume)"), "POST"},

@@ -51,6 +51,46 @@ bool plain_relative_path(const std::string& rel) {
 
 constexpr std::uintmax_t kMaxStaticBytes = 32u << 20;
 
+// One Range of a file of `size` bytes. Returns false when the header is not a byte range
+// the server understands (it is then ignored: the whole file, 200, as RFC 9110 allows);
+// `satisfiable` false for several ranges or a range that starts past the end (416).
+bool parse_range(const std::string& header, std::size_t size, std::size_t& first, std::size_t& last, bool& satisfiable) {
+  satisfiable = true;
+  const std::string prefix = "bytes=";
+  if (header.compare(0, prefix.size(), prefix) != 0) return false;
+  const std::string spec = header.substr(prefix.size());
+  if (spec.find(',') != std::string::npos) {  // several ranges: not served
+    satisfiable = false;
+    return true;
+  }
+  const auto dash = spec.find('-');
+  if (dash == std::string::npos) return false;
+  const std::string a = spec.substr(0, dash), b = spec.substr(dash + 1);
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 15 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if ((!a.empty() && !digits(a)) || (!b.empty() && !digits(b)) || (a.empty() && b.empty())) return false;
+  if (a.empty()) {  // the last n bytes
+    const std::size_t n = std::stoull(b);
+    if (n == 0 || size == 0) {
+      satisfiable = false;
+      return true;
+    }
+    first = n >= size ? 0 : size - n;
+    last = size - 1;
+    return true;
+  }
+  first = std::stoull(a);
+  last = b.empty() ? size - 1 : std::stoull(b);
+  if (!b.empty() && last < first) return false;  // invalid: ignored
+  if (first >= size) {
+    satisfiable = false;
+    return true;
+  }
+  last = std::min(last, size - 1);
+  return true;
+}
+
 }  // namespace
 
 std::optional<fs::path> static_file(const fs::path& web_dir, const std::string& request_path) {
@@ -69,9 +109,6 @@ std::optional<fs::path> static_file(const fs::path& web_dir, const std::string& 
 }
 
 void add_static_routes(Context& ctx) {
-  ctx.http.set_range_filter([&ctx](const httplib::Request& req) {
-    return (req.method == "GET" || req.method == "HEAD") && static_file(ctx.config.web_dir, req.path).has_value();
-  });
   ctx.http.Get(R"(/(.*))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     if (req.path.rfind("/api/", 0) == 0 || req.path == "/api") return answer_no_route(req, res);
     const auto file = static_file(ctx.config.web_dir, req.path);
@@ -88,6 +125,27 @@ void add_static_routes(Context& ctx) {
       throw not_found("no such file: " + req.path);  // vanished or unreadable
     }
     res.set_header("Cache-Control", "no-cache");
+    res.set_header("Accept-Ranges", "bytes");
+    // One Range is served (206); several, or one past the end, is 416 with the whole JSON
+    // error and `Content-Range: bytes */<size>`. A Range header given twice is several.
+    if (req.has_header("Range")) {
+      std::size_t first = 0, last = 0;
+      bool satisfiable = true;
+      const bool understood = parse_range(req.get_header_value("Range"), content.size(), first, last, satisfiable);
+      if (req.get_header_value_count("Range") > 1 || (understood && !satisfiable)) {
+        res.set_header("Content-Range", "bytes */" + std::to_string(content.size()));
+        throw ApiError(416, "range_not_satisfiable",
+                       "Range: \"" + req.get_header_value("Range") + "\" is not one range within the " +
+                           std::to_string(content.size()) + " bytes of " + req.path);
+      }
+      if (understood) {
+        res.status = 206;
+        res.set_header("Content-Range", "bytes " + std::to_string(first) + "-" + std::to_string(last) + "/" +
+                                            std::to_string(content.size()));
+        res.set_content(content.substr(first, last - first + 1), content_type(*file));
+        return;
+      }
+    }
     res.set_content(content, content_type(*file));
   }));
 }

@@ -87,9 +87,6 @@ httplib::Server::HandlerResponse guard_request(const httplib::Request& req, http
                   "Content-Type: must be application/json, got \"" + req.get_header_value("Content-Type") + "\"");
 
   if (req.has_header("Range")) {
-    const std::string range = req.get_header_value("Range");
-    if (req.get_header_value_count("Range") > 1 || range.find(',') != std::string::npos)
-      return refuse(res, body_unread, 416, "range_not_satisfiable", "Range: several ranges in one request are not served");
     if (req.method != "GET" && req.method != "HEAD")
       return refuse(res, body_unread, 416, "range_not_satisfiable", "Range: only GET requests take a range");
     if (req.path.rfind("/api/", 0) == 0)
@@ -98,6 +95,18 @@ httplib::Server::HandlerResponse guard_request(const httplib::Request& req, http
   if (check_host && req.has_header("Host") && !loopback_host(req.get_header_value("Host")))
     return refuse(res, body_unread, 403, "forbidden_host",
                   "Host: this server answers only to loopback names (127.0.0.1, localhost, [::1])");
+  // A browser names the page that made a request in Origin. The API answers only its own
+  // pages (Origin = this server, as the Host header names it) or clients that send no
+  // Origin (curl, scripts): a page of another site cannot drive runs, even with no body
+  // (no Content-Type to trigger a preflight), nor start large reads.
+  if (req.has_header("Origin") && (req.path.rfind("/api/", 0) == 0 || req.path == "/api")) {
+    const std::string origin = lower(trim(req.get_header_value("Origin")));
+    const std::string own = "http://" + lower(trim(req.get_header_value("Host")));
+    if (req.get_header_value_count("Origin") > 1 || !req.has_header("Host") || origin != own)
+      return refuse(res, body_unread, 403, "forbidden_origin",
+                    "Origin: \"" + req.get_header_value("Origin") + "\" is not this server's page (" + own +
+                        "); the API answers its own front end and clients that send no Origin");
+  }
   return HR::Unhandled;
 }
 

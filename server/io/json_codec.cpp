@@ -58,13 +58,29 @@ std::string string(const json& j, const std::string& field, std::size_t max_len 
   return s;
 }
 
+// Every field name of a map object is checked: an unknown one is an error naming it (a
+// typo must not silently become a default, e.g. an empty map replacing a saved one).
+void known_fields(const json& obj, const std::string& field, std::initializer_list<const char*> known) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    bool ok = false;
+    std::string list;
+    for (const char* k : known) {
+      ok = ok || it.key() == k;
+      list += (list.empty() ? "" : ", ") + std::string(k);
+    }
+    if (!ok) throw InputError(at(field, it.key()), "is not a known field (known: " + list + ")");
+  }
+}
+
 Vec2 point(const json& j, const std::string& field) {
   if (!j.is_array() || j.size() != 2) throw InputError(field, "must be a point [x, y]");
   return {number(j[0], field + "[0]"), number(j[1], field + "[1]")};
 }
 
-Vec2 xy(const json& j, const std::string& field) {
+Vec2 xy(const json& j, const std::string& field, bool with_yaw = false) {
   expect_object(j, field);
+  if (with_yaw) known_fields(j, field, {"x", "y", "yaw"});
+  else known_fields(j, field, {"x", "y"});
   return {number(require(j, field, "x"), at(field, "x")), number(require(j, field, "y"), at(field, "y"))};
 }
 
@@ -74,6 +90,9 @@ Shape shape_from_json(const json& j, const std::string& field) {
   expect_object(j, field);
   const std::string kind = string(require(j, field, "shape"), at(field, "shape"));
   Shape s;
+  if (kind == "rect") known_fields(j, field, {"shape", "min", "max"});
+  if (kind == "polygon") known_fields(j, field, {"shape", "vertices"});
+  if (kind == "circle") known_fields(j, field, {"shape", "center", "radius"});
   if (kind == "rect") {
     s.kind = Shape::Kind::Rect;
     s.min = point(require(j, field, "min"), at(field, "min"));
@@ -138,6 +157,8 @@ json parse_json(const std::string& text, const std::string& what, int max_depth)
 
 MapSpec map_from_json(const json& j, const std::string& field) {
   expect_object(j, field);
+  known_fields(j, field, {"format", "name", "description", "bounds", "start", "goal", "resolution", "points", "regions",
+                          "holes", "random"});
   MapSpec m;
   if (auto it = j.find("format"); it != j.end() && string(*it, at(field, "format")) != "hexplan.map/1")
     throw InputError(at(field, "format"), "must be \"hexplan.map/1\"");
@@ -146,6 +167,7 @@ MapSpec map_from_json(const json& j, const std::string& field) {
   if (auto it = j.find("bounds"); it != j.end()) {
     const std::string f = at(field, "bounds");
     expect_object(*it, f);
+    known_fields(*it, f, {"xmin", "xmax", "ymin", "ymax"});
     m.bounds.xmin = number(require(*it, f, "xmin"), at(f, "xmin"));
     m.bounds.xmax = number(require(*it, f, "xmax"), at(f, "xmax"));
     m.bounds.ymin = number(require(*it, f, "ymin"), at(f, "ymin"));
@@ -154,7 +176,7 @@ MapSpec map_from_json(const json& j, const std::string& field) {
     if (!(m.bounds.ymin < m.bounds.ymax)) throw InputError(at(f, "ymax"), "must be greater than ymin");
   }
   if (auto it = j.find("start"); it != j.end()) {
-    m.start = xy(*it, at(field, "start"));
+    m.start = xy(*it, at(field, "start"), true);
     m.start_yaw = number_or(*it, at(field, "start"), "yaw", 0.0, -2 * M_PI, 2 * M_PI);
   }
   if (auto it = j.find("goal"); it != j.end()) m.goal = xy(*it, at(field, "goal"));
@@ -178,6 +200,7 @@ MapSpec map_from_json(const json& j, const std::string& field) {
   if (auto it = j.find("random"); it != j.end() && !it->is_null()) {
     const std::string f = at(field, "random");
     expect_object(*it, f);
+    known_fields(*it, f, {"count", "seed"});
     RandomField r;
     r.count = static_cast<int>(integer(require(*it, f, "count"), at(f, "count"), 0, kMaxRandomCount));
     r.seed = static_cast<std::uint64_t>(integer(require(*it, f, "seed"), at(f, "seed"), 0, INT64_MAX));

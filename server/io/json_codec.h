@@ -19,11 +19,16 @@ using nlohmann::json;
 class InputError : public std::runtime_error {
 public:
   InputError(std::string field, const std::string& message)
-      : std::runtime_error(field.empty() ? message : field + ": " + message), field_(std::move(field)) {}
+      : std::runtime_error(field.empty() ? message : field + ": " + message),
+        field_(std::move(field)),
+        message_(field_.empty() ? message : field_ + ": " + message) {}
   const std::string& field() const { return field_; }
+  // what(), whole: what() stops at a NUL the input may hold (e.g. in a quoted name).
+  const std::string& message() const { return message_; }
 
 private:
   std::string field_;
+  std::string message_;
 };
 
 // Limits on what clients and files may ask for (documented in docs/api.md and the README).

@@ -152,6 +152,36 @@ TEST(HttpHardening, RacingControlsOnFourRunsKeepTheSlotsConsistent) {
   EXPECT_EQ(post(server.port(), "/api/runs", long_run("step")).status, 201);
 }
 
+// Item 8: a page of another origin cannot drive the API, even with an empty body (which
+// needs no Content-Type, so a browser sends it without a preflight).
+TEST(HttpHardening, AForeignOriginIsRefusedEvenWithAnEmptyBody) {
+  TestServer server;
+  const std::string id = create_run(server.port(), long_run("step"));
+  const auto with_origin = [&](const std::string& method, const std::string& path, const std::string& origin) {
+    return raw_request(server.port(), method + " " + path + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(server.port()) +
+                                          "\r\nOrigin: " + origin + "\r\nContent-Length: 0\r\nConnection: close\r\n\r\n");
+  };
+  for (const char* route : {"step", "pause", "resume"}) {
+    SCOPED_TRACE(route);
+    const RawReply r = with_origin("POST", "/api/runs/" + id + "/" + route, "http://evil.example");
+    EXPECT_EQ(r.status(), 403);
+    EXPECT_NE(r.bytes.find("forbidden_origin"), std::string::npos);
+  }
+  EXPECT_EQ(with_origin("POST", "/api/maps/random", "http://evil.example").status(), 403);
+  EXPECT_EQ(with_origin("DELETE", "/api/runs/" + id, "null").status(), 403);
+  EXPECT_EQ(with_origin("GET", "/api/runs/" + id + "?tree=1", "http://evil.example").status(), 403);
+  EXPECT_EQ(with_origin("POST", "/api/runs/" + id + "/step", "http://127.0.0.1:1").status(), 403) << "another port is another origin";
+  const json run = get(server.port(), "/api/runs/" + id).json_body;
+  EXPECT_EQ(run["status"], "paused") << "no refused request changed the run";
+  EXPECT_EQ(run["progress"]["iterations"], 0);
+  // The server's own page (Origin = the Host it was reached at) and clients without an
+  // Origin are answered.
+  const RawReply own = with_origin("POST", "/api/runs/" + id + "/step", "http://127.0.0.1:" + std::to_string(server.port()));
+  EXPECT_EQ(own.status(), 200) << own.bytes;
+  EXPECT_EQ(get(server.port(), "/api/runs/" + id).json_body["progress"]["iterations"], 1);
+  EXPECT_EQ(with_origin("GET", "/", "http://evil.example").status(), 200) << "static files are not the API";
+}
+
 // Item 8: run ids are random, not r1, r2, ...
 TEST(HttpHardening, RunIdsAreUnguessable) {
   TestServer server;

@@ -42,7 +42,8 @@ TEST(HttpMaps, SaveReloadReplaceAndPlanOnAUserMap) {
   Reply r = put(p, "/api/maps/my-field_1", map);
   ASSERT_EQ(r.status, 201) << r.body;
   EXPECT_EQ(r.json_body, json({{"name", "my-field_1"}, {"builtin", false}}));
-  EXPECT_EQ(files_in(server.maps_dir()), std::vector<std::string>{"my-field_1.json"}) << "no temporary file left";
+  EXPECT_EQ(files_in(server.maps_dir()), (std::vector<std::string>{".index.json", "my-field_1.json"}))
+      << "the map and the list's index; no temporary file left";
   // Reloaded as saved: the map's JSON, with its name set to the one it was saved under.
   json expected = io::map_to_json(io::map_from_json(map, "map"));
   expected["name"] = "my-field_1";

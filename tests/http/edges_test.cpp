@@ -1,0 +1,233 @@
+// Issue 13, items 9 and 10: map fields, ranges, idle streams, corrupt saved files, NUL in
+// messages, deleting maps, the maps index and compact saved files.
+#include "http_test_util.h"
+
+#include <sys/stat.h>
+
+#include <fstream>
+
+namespace hexplan::test {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string request_close(const std::string& head) { return head + "Host: 127.0.0.1\r\nConnection: close\r\n\r\n"; }
+
+std::string body_of(const RawReply& r) {
+  const auto p = r.bytes.find("\r\n\r\n");
+  return p == std::string::npos ? std::string() : r.bytes.substr(p + 4);
+}
+
+std::string header_of(const RawReply& r, const std::string& name) {
+  const std::string head = r.bytes.substr(0, r.bytes.find("\r\n\r\n") + 2);
+  const auto p = head.find("\r\n" + name + ": ");
+  if (p == std::string::npos) return {};
+  const auto start = p + 4 + name.size();
+  return head.substr(start, head.find("\r\n", start) - start);
+}
+
+// A map with `n` explicit points on a line (each point is its own foothold).
+json points_map(int n, const std::string& description) {
+  json m = small_map();
+  m["description"] = description;
+  m["points"] = json::array();
+  for (int i = 0; i < n; ++i) m["points"].push_back({0.001 * i, 0.5});
+  return m;
+}
+
+}  // namespace
+
+// docs/api.md: every object's field names are checked, the map's included. A typo must
+// not replace a saved map with an empty one.
+TEST(HttpEdges, UnknownFieldsInsideAMapAreRejected) {
+  TestServer server;
+  ASSERT_EQ(put(server.port(), "/api/maps/mine", small_map()).status, 201);
+  Reply r = put(server.port(), "/api/maps/mine", {{"x", 1}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(r.field(), "map.x");
+  json m = small_map();
+  m["goal"]["z"] = 1;
+  EXPECT_EQ(put(server.port(), "/api/maps/mine", m).field(), "map.goal.z");
+  m = small_map();
+  m["regions"][0]["radius"] = 1;  // a rect has no radius
+  EXPECT_EQ(put(server.port(), "/api/maps/mine", m).field(), "map.regions[0].radius");
+  m = small_map();
+  m["bounds"]["zmax"] = 1;
+  EXPECT_EQ(post(server.port(), "/api/runs", {{"map", m}, {"method", "tripod"}}).field(), "map.bounds.zmax");
+  const json kept = get(server.port(), "/api/maps/mine").json_body;
+  EXPECT_EQ(kept["regions"].size(), 1u) << "the saved map is unchanged";
+}
+
+// Ranges on static files: one range is 206; two ranges (in one header or two headers) and
+// a range past the end are 416 with the whole JSON error and `Content-Range: bytes */size`.
+TEST(HttpEdges, RangeEdgeCases) {
+  TestServer server;
+  const std::string file = "export const answer = 42;\n";  // web/app.js, 26 bytes
+  RawReply r = raw_request(server.port(), request_close("GET /app.js HTTP/1.1\r\nRange: bytes=7-11\r\n"));
+  EXPECT_EQ(r.status(), 206);
+  EXPECT_EQ(body_of(r), file.substr(7, 5));
+  EXPECT_EQ(header_of(r, "Content-Range"), "bytes 7-11/26");
+  r = raw_request(server.port(), request_close("GET /app.js HTTP/1.1\r\nRange: bytes=-3\r\n"));
+  EXPECT_EQ(r.status(), 206);
+  EXPECT_EQ(body_of(r), file.substr(23));
+  EXPECT_EQ(header_of(r, "Content-Range"), "bytes 23-25/26");
+  for (const std::string& range : {std::string("Range: bytes=0-1,3-4\r\n"), std::string("Range: bytes=0-1\r\nRange: bytes=3-4\r\n"),
+                                   std::string("Range: bytes=26-\r\n"), std::string("Range: bytes=100-200\r\n")}) {
+    SCOPED_TRACE(range);
+    r = raw_request(server.port(), request_close("GET /app.js HTTP/1.1\r\n" + range));
+    EXPECT_EQ(r.status(), 416);
+    EXPECT_EQ(header_of(r, "Content-Range"), "bytes */26");
+    const json err = json::parse(body_of(r), nullptr, false);
+    ASSERT_TRUE(err.is_object()) << "the whole error body: " << body_of(r);
+    EXPECT_EQ(err["error"]["code"], "range_not_satisfiable");
+  }
+  // A range past the end of a file is clamped to it.
+  r = raw_request(server.port(), request_close("GET /app.js HTTP/1.1\r\nRange: bytes=20-1000\r\n"));
+  EXPECT_EQ(r.status(), 206);
+  EXPECT_EQ(header_of(r, "Content-Range"), "bytes 20-25/26");
+  // A Range on the API is 416, its error body whole.
+  r = raw_request(server.port(), request_close("GET /api/health HTTP/1.1\r\nRange: bytes=0-1\r\n"));
+  EXPECT_EQ(r.status(), 416);
+  EXPECT_TRUE(json::parse(body_of(r), nullptr, false).is_object()) << body_of(r);
+}
+
+// A client that opens streams on a paused run and never reads them loses the slots once
+// the streams have been idle for Limits::stream_idle.
+TEST(HttpEdges, IdleStreamsOnAPausedRunGiveUpTheirSlots) {
+  http::Limits limits;
+  limits.max_streams = 4;
+  limits.stream_idle = 500ms;
+  TestServer server(limits);
+  const std::string id = create_run(server.port(), {{"map", "flat"}, {"method", "sliding-mcts"}, {"mode", "step"}});
+  std::vector<std::unique_ptr<SseReader>> idle;
+  for (int i = 0; i < 4; ++i) {
+    idle.push_back(std::make_unique<SseReader>(server.port(), "/api/runs/" + id + "/events"));
+    ASSERT_EQ(idle.back()->status(), 200);
+  }
+  SseReader refused(server.port(), "/api/runs/" + id + "/events");
+  EXPECT_EQ(refused.status(), 503);
+  EXPECT_TRUE(wait_until([&] { return get(server.port(), "/api/health").json_body["streams"] == 0; }, 10s))
+      << "idle streams still hold their slots";
+  for (auto& s : idle) EXPECT_TRUE(s->ended());
+  SseReader fresh(server.port(), "/api/runs/" + id + "/events");
+  EXPECT_EQ(fresh.status(), 200);
+}
+
+// A saved map whose file is corrupt is the server's problem (500 corrupt_map, naming the
+// map), not a 400 blaming the client's request.
+TEST(HttpEdges, ACorruptSavedMapIsAServerError) {
+  TestServer server;
+  ASSERT_EQ(put(server.port(), "/api/maps/broken", small_map()).status, 201);
+  std::ofstream(server.maps_dir() / "broken.json", std::ios::trunc) << "{\"format\": \"hexplan.map/1\", \"resolution\": ";
+  Reply r = get(server.port(), "/api/maps/broken");
+  EXPECT_EQ(r.status, 500);
+  EXPECT_EQ(r.code(), "corrupt_map");
+  EXPECT_NE(r.json_body["error"]["message"].get<std::string>().find("\"broken\""), std::string::npos);
+  r = post(server.port(), "/api/runs", {{"map", "broken"}, {"method", "tripod"}});
+  EXPECT_EQ(r.status, 500);
+  EXPECT_EQ(r.code(), "corrupt_map");
+  EXPECT_EQ(del(server.port(), "/api/maps/broken").status, 200) << "a corrupt map can be deleted";
+}
+
+// Messages are whole even when what they quote holds a NUL.
+TEST(HttpEdges, MessagesAreNotCutAtANul) {
+  TestServer server;
+  const std::string method = std::string("tri") + '\0' + "pod-after-nul";
+  Reply r = post(server.port(), "/api/runs", {{"map", small_map()}, {"method", method}});
+  EXPECT_EQ(r.status, 400);
+  const std::string message = r.json_body["error"]["message"];
+  EXPECT_NE(message.find("pod-after-nul"), std::string::npos) << message;
+  EXPECT_NE(message.find("one of: tripod"), std::string::npos) << message;
+  r = post(server.port(), "/api/runs", {{"map", small_map()}, {"method", "tripod"}, {"params", {{std::string("n_s") + '\0' + "amp", 1}}}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_NE(r.json_body["error"]["message"].get<std::string>().find("amp"), std::string::npos) << r.body;
+}
+
+// DELETE /api/maps/{name}: the 1,000-map cap can be worked with.
+TEST(HttpEdges, SavedMapsCanBeDeleted) {
+  http::Limits limits;
+  limits.max_user_maps = 2;
+  TestServer server(limits);
+  ASSERT_EQ(put(server.port(), "/api/maps/a", small_map()).status, 201);
+  ASSERT_EQ(put(server.port(), "/api/maps/b", small_map()).status, 201);
+  Reply r = put(server.port(), "/api/maps/c", small_map());
+  EXPECT_EQ(r.status, 422);
+  EXPECT_NE(r.body.find("DELETE /api/maps/"), std::string::npos);
+  r = del(server.port(), "/api/maps/a");
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(r.json_body, json({{"name", "a"}, {"deleted", true}}));
+  EXPECT_FALSE(fs::exists(server.maps_dir() / "a.json"));
+  EXPECT_EQ(get(server.port(), "/api/maps/a").status, 404);
+  EXPECT_EQ(put(server.port(), "/api/maps/c", small_map()).status, 201) << "room again";
+  EXPECT_EQ(del(server.port(), "/api/maps/a").status, 404) << "already deleted";
+  EXPECT_EQ(del(server.port(), "/api/maps/flat").status, 409) << "built-in";
+  EXPECT_EQ(del(server.port(), "/api/maps/bad.name").status, 400) << "a malformed name";
+  const json list = get(server.port(), "/api/maps").json_body;
+  std::vector<std::string> saved;
+  for (const json& m : list)
+    if (!m["builtin"].get<bool>()) saved.push_back(m["name"]);
+  EXPECT_EQ(saved, (std::vector<std::string>{"b", "c"}));
+}
+
+// GET /api/maps reads descriptions from the index: a map file changed behind the index's
+// back with its size and time kept is not parsed again (so its old description stays),
+// one whose time changed is; the index outlives a restart. Saved files are compact.
+TEST(HttpEdges, TheMapListComesFromAnIndexAndSavedMapsAreCompact) {
+  const fs::path maps = fs::temp_directory_path() / ("hexplan-index-" + std::to_string(::getpid()));
+  fs::remove_all(maps);
+  // A server process on `maps`, for the length of `body`.
+  const auto serve = [&](const std::function<void(int)>& body) {
+    http::ServerConfig cfg;
+    cfg.port = 0;
+    cfg.maps_dir = maps;
+    cfg.web_dir = maps;  // no front end needed
+    http::Server server(cfg);
+    const int port = server.bind();
+    std::thread t([&] { server.run(); });
+    body(port);
+    server.stop();
+    t.join();
+  };
+  const auto description = [](int port) {
+    for (const json& m : get(port, "/api/maps").json_body)
+      if (m["name"] == "big") return m["description"].get<std::string>();
+    return std::string("(missing)");
+  };
+  const json big = points_map(2000, "first");
+  serve([&](int port) {
+    ASSERT_EQ(put(port, "/api/maps/big", big).status, 201);
+    EXPECT_EQ(description(port), "first");
+  });
+  // Compact: the file is about the size of the compact body (the server adds the fields it
+  // writes out: format, name, bounds, ...), not several times it.
+  const fs::path f = maps / "big.json";
+  const auto file = fs::file_size(f);
+  const auto body = big.dump().size();
+  EXPECT_LT(static_cast<double>(file), 1.2 * static_cast<double>(body)) << file << " bytes for a " << body << "-byte body";
+  ASSERT_TRUE(fs::exists(maps / ".index.json"));
+  // Same size, same time, other content: the index (kept on disk) is trusted.
+  struct stat st {};
+  ASSERT_EQ(::stat(f.c_str(), &st), 0);
+  std::string text;
+  {
+    std::ifstream in(f);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto at = text.find("\"first\"");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 7, "\"other\"");
+  std::ofstream(f, std::ios::trunc) << text;
+  const timespec times[2] = {st.st_atim, st.st_mtim};
+  ASSERT_EQ(::utimensat(AT_FDCWD, f.c_str(), times, 0), 0);
+  serve([&](int port) {
+    EXPECT_EQ(description(port), "first") << "listed from the index after a restart, not parsed";
+    // A newer time: parsed again.
+    const timespec newer[2] = {st.st_atim, {st.st_mtim.tv_sec + 10, st.st_mtim.tv_nsec}};
+    ASSERT_EQ(::utimensat(AT_FDCWD, f.c_str(), newer, 0), 0);
+    EXPECT_EQ(description(port), "other");
+  });
+  fs::remove_all(maps);
+}
+
+}  // namespace hexplan::test
