@@ -14,6 +14,7 @@ add_library(hexplan_http STATIC
   run.cpp
   run_views.cpp
   run_manager.cpp
+  run_store.cpp
   event_stream.cpp
   routes_meta.cpp
   routes_runs.cpp

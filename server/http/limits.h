@@ -51,6 +51,7 @@ struct Limits {
   std::chrono::milliseconds stream_idle{60000};
   // Maps
   std::size_t max_user_maps = 1000;  // saved maps in the user maps folder
+  std::size_t max_saved_runs = 200;  // ended runs kept on disk (maps folder/.runs), newest
 
   // Controls: how long pause and cancel wait for the iteration in progress to end before
   // answering 202 (the run then pauses, or ends cancelled, at that iteration's end).

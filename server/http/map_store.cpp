@@ -15,11 +15,9 @@ namespace hexplan::http {
 
 namespace fs = std::filesystem;
 
-namespace {
-
 // Writes `content` to `path` so that a reader sees the old file or the whole new one,
 // never a part, and the new one survives a crash once this returns.
-void write_durably(const fs::path& path, const std::string& content) {
+void write_file_durably(const fs::path& path, const std::string& content) {
   static std::atomic<unsigned> counter{0};
   const fs::path tmp = path.parent_path() /
                        ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
@@ -45,6 +43,10 @@ void write_durably(const fs::path& path, const std::string& content) {
     ::close(dir);
   }
 }
+
+namespace {
+
+void write_durably(const fs::path& path, const std::string& content) { write_file_durably(path, content); }
 
 std::string description_of(const fs::path& path) {
   try {

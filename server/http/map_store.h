@@ -58,6 +58,10 @@ private:
   mutable std::map<std::string, IndexEntry> index_;
 };
 
+// Writes `content` to `path` atomically and durably (temporary file in the same folder,
+// fsync, rename, fsync of the folder): a reader sees the old file or the whole new one.
+void write_file_durably(const std::filesystem::path& path, const std::string& content);
+
 // Checks a map name from a URL or a body; invalid_field naming `field` otherwise.
 void check_map_name(const std::string& name, const std::string& field);
 

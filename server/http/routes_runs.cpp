@@ -32,6 +32,12 @@ int int_param(const httplib::Request& req, const char* name, int fallback, int l
 }
 #endif
 
+// A run known only from disk (not held by this process): its saved summary with plan.
+std::optional<json> saved_run(Context& ctx, const std::string& id) {
+  if (ctx.runs.has(id)) return std::nullopt;
+  return ctx.runs.saved(id);
+}
+
 // Pause and resume take no fields: an empty body or {}.
 void expect_no_fields(const httplib::Request& req, const Limits& limits) {
   const json body = parse_body(req, limits, true);
@@ -56,11 +62,18 @@ void add_run_routes(Context& ctx) {
   }));
   http.Get(R"(/api/runs/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const bool tree = flag(req, "tree");
-    const auto run = ctx.runs.get(req.matches[1]);
+    const std::string id = req.matches[1];
+    if (auto saved = saved_run(ctx, id)) {
+      if (tree) (*saved)["tree"] = nullptr;  // the tree is not kept on disk
+      return send_json(res, 200, *saved);
+    }
+    const auto run = ctx.runs.get(id);
     run->touch();
     send_json(res, 200, run->summary(true, tree));
   }));
   http.Delete(R"(/api/runs/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (auto saved = saved_run(ctx, req.matches[1]))  // ended: cancel changes nothing
+      return send_json(res, 200, {{"id", (*saved)["id"]}, {"status", (*saved)["status"]}});
     const auto run = ctx.runs.get(req.matches[1]);
     run->cancel();
     // 202 when an unusually long iteration is still going: the run ends cancelled at its end.
@@ -71,11 +84,15 @@ void add_run_routes(Context& ctx) {
     send_json(res, ended ? 200 : 202, body);
   }));
   http.Post(R"(/api/runs/([^/]+)/step)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (auto saved = saved_run(ctx, req.matches[1]))
+      throw conflict("run " + req.matches[1].str() + " has ended (" + saved->value("status", "") + ")");
     const auto run = ctx.runs.get(req.matches[1]);
     const int n = parse_step_iterations(parse_body(req, ctx.limits, true), ctx.limits);
     send_json(res, 200, run->step(n));
   }));
   http.Post(R"(/api/runs/([^/]+)/pause)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (auto saved = saved_run(ctx, req.matches[1]))
+      throw conflict("run " + req.matches[1].str() + " has ended (" + saved->value("status", "") + ")");
     const auto run = ctx.runs.get(req.matches[1]);
     expect_no_fields(req, ctx.limits);
     // 202 when the iteration in progress outlasts the wait: the run pauses at its end.
@@ -85,6 +102,8 @@ void add_run_routes(Context& ctx) {
     send_json(res, paused ? 200 : 202, body);
   }));
   http.Post(R"(/api/runs/([^/]+)/resume)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (auto saved = saved_run(ctx, req.matches[1]))
+      throw conflict("run " + req.matches[1].str() + " has ended (" + saved->value("status", "") + ")");
     const auto run = ctx.runs.get(req.matches[1]);
     expect_no_fields(req, ctx.limits);
     run->resume();
@@ -96,18 +115,25 @@ void add_run_routes(Context& ctx) {
 
 #ifdef HEXPLAN_HTTP_RENDER
   http.Get(R"(/api/runs/([^/]+)/image\.png)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
-    const auto run = ctx.runs.get(req.matches[1]);
+    const std::string id = req.matches[1];
+    const auto saved = saved_run(ctx, id);
+    const auto run = saved ? nullptr : ctx.runs.get(id);
     const render::View view = render::parse_view(req.has_param("view") ? req.get_param_value("view") : "top");
     const auto size = render::default_size(view);
     const int w = int_param(req, "w", size.first, render::kMinImageSide, render::kMaxImageSide);
     const int h = int_param(req, "h", size.second, render::kMinImageSide, render::kMaxImageSide);
     Plan plan;
     std::vector<TreeNodeRecord> tree;
-    if (!run->final_plan(plan, &tree)) throw conflict("run " + run->id() + " has no finished plan yet");
+    if (saved) {
+      if (!(*saved)["plan"].is_object()) throw conflict("run " + id + " has no plan (it failed)");
+      plan = io::plan_from_json((*saved)["plan"]);  // the tree is not kept on disk
+    } else if (!run->final_plan(plan, &tree)) {
+      throw conflict("run " + id + " has no finished plan yet");
+    }
     const int last = static_cast<int>(plan.states.size()) - 1;
     const int step = req.has_param("step") ? int_param(req, "step", last, 0, last) : -1;
     if (view == render::View::Tree && tree.empty())
-      throw conflict("run " + run->id() + " holds no search tree (a gait, or the tree was released)");
+      throw conflict("run " + id + " holds no search tree (a gait, or the tree was released)");
     const std::string png = render::render_plan_png(plan, tree.empty() ? nullptr : &tree, view, step, w, h);
     res.status = 200;
     res.set_header("Cache-Control", "no-store");

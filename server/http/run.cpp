@@ -20,7 +20,7 @@ const char* run_status_name(RunStatus s) {
   return "error";
 }
 
-Run::Run(std::string id, RunSpec spec, const Limits& limits)
+Run::Run(std::string id, RunSpec spec, const Limits& limits, std::function<void(const json&)> on_end)
     : id_(std::move(id)),
       limits_(limits),
       map_name_(spec.map_name),
@@ -31,7 +31,8 @@ Run::Run(std::string id, RunSpec spec, const Limits& limits)
       seed_(spec.request.seed),
       params_(spec.request.params),
       broken_(spec.request.broken),
-      touched_(Clock::now()) {
+      touched_(Clock::now()),
+      on_end_(std::move(on_end)) {
   bool ended = false;
   {
     std::lock_guard<std::mutex> pl(plan_mu_);
@@ -142,6 +143,7 @@ void Run::end_locked() {
     retained_ = run_->progress().tree_size;
   }
   state_cv_.notify_all();
+  if (on_end_) on_end_(summary(true, false));
 }
 
 void Run::cancel_locked() {

@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -30,7 +31,9 @@ public:
 
   // Builds the PlanRun (std::invalid_argument on an impossible request, e.g. a map that
   // resolves to too many footholds). A `run` mode run starts iterating at once.
-  Run(std::string id, RunSpec spec, const Limits& limits);
+  // `on_end` (optional) gets the run's summary with its plan once it has ended (to keep it
+  // on disk), on the thread that ended it.
+  Run(std::string id, RunSpec spec, const Limits& limits, std::function<void(const json&)> on_end = {});
   ~Run();
   Run(const Run&) = delete;
   Run& operator=(const Run&) = delete;
@@ -133,6 +136,7 @@ private:
   Clock::time_point ended_at_{}, touched_;
   std::uint64_t retained_ = 0;
 
+  std::function<void(const json&)> on_end_;
   std::atomic<int> streams_{0};
   std::atomic<bool> cancel_{false};
   std::atomic<bool> pause_{false};

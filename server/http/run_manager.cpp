@@ -44,11 +44,13 @@ std::shared_ptr<Run> RunManager::create(RunSpec spec) {
     ++creating_;
     do {
       id = random_run_id();
-    } while (find_locked(id) || (id_taken_ && id_taken_(id)));
+    } while (find_locked(id) || (store_ && store_->exists(id)));
   }
   std::shared_ptr<Run> run;
   try {
-    run = std::make_shared<Run>(id, std::move(spec), limits_);
+    std::function<void(const json&)> keep;
+    if (store_) keep = [store = store_](const json& summary) { store->save(summary); };
+    run = std::make_shared<Run>(id, std::move(spec), limits_, std::move(keep));
   } catch (const std::invalid_argument& e) {
     std::lock_guard<std::mutex> lock(mu_);
     --creating_;
@@ -70,6 +72,16 @@ std::shared_ptr<Run> RunManager::get(const std::string& id) {
   if (auto run = find_locked(id)) return run;
   throw not_found("no run \"" + id + "\" (runs are kept " + std::to_string(limits_.finished_ttl.count() / 60) +
                   " minutes after they end)");
+}
+
+bool RunManager::has(const std::string& id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return find_locked(id) != nullptr;
+}
+
+std::optional<json> RunManager::saved(const std::string& id) const {
+  if (!store_) return std::nullopt;
+  return store_->load(id);
 }
 
 std::shared_ptr<Run> RunManager::find_locked(const std::string& id) const {

@@ -7,6 +7,7 @@
 // do not hold a slot forever.
 // Bookkeeping runs lazily on create/get/list.
 #include "http/run.h"
+#include "http/run_store.h"
 
 #include <functional>
 #include <map>
@@ -17,32 +18,35 @@ namespace hexplan::http {
 
 class RunManager {
 public:
-  explicit RunManager(const Limits& limits) : limits_(limits) {}
+  // `store` (optional) keeps ended runs on disk; get() falls back to it.
+  explicit RunManager(const Limits& limits, RunStore* store = nullptr) : limits_(limits), store_(store) {}
   ~RunManager() { shutdown(); }
 
   // 429 too_many_runs at the cap; 422 when the planner refuses the request.
   std::shared_ptr<Run> create(RunSpec spec);
   // 404 not_found for an unknown (or dropped) id.
   std::shared_ptr<Run> get(const std::string& id);
+  // A run that is not in memory but kept on disk (an earlier server process, or dropped
+  // from memory): its saved summary with plan; nullopt when there is none.
+  std::optional<json> saved(const std::string& id) const;
+  bool has(const std::string& id) const;  // held in memory
   json list();  // newest first
   int active() const;
 
   // Cancels every run and joins its worker (server stop).
   void shutdown();
-  // Ids that must not be handed out again (e.g. runs kept on disk from earlier processes).
-  void set_id_taken(std::function<bool(const std::string&)> taken) { id_taken_ = std::move(taken); }
 
 private:
   void housekeeping_locked();
   std::shared_ptr<Run> find_locked(const std::string& id) const;
 
   const Limits& limits_;
+  RunStore* store_;
   mutable std::mutex mu_;
   std::map<std::uint64_t, std::shared_ptr<Run>> runs_;  // by creation number
   std::uint64_t next_ = 1;
   int creating_ = 0;  // runs being built outside the lock (they count against the cap)
   bool shut_down_ = false;
-  std::function<bool(const std::string&)> id_taken_;
 };
 
 }  // namespace hexplan::http

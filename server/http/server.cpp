@@ -46,7 +46,8 @@ void answer_no_route(const httplib::Request& req, httplib::Response& res) {
 Server::Server(ServerConfig config)
     : config_(std::move(config)),
       maps_(config_.maps_dir, config_.limits),
-      runs_(config_.limits),
+      saved_runs_(config_.maps_dir / ".runs", config_.limits),
+      runs_(config_.limits, &saved_runs_),
       streams_(config_.limits.max_streams),
       ctx_{config_, config_.limits, http_, maps_, runs_, streams_} {
   if (config_.web_dir.empty()) config_.web_dir = io::data_root() / "web";

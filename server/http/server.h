@@ -63,6 +63,7 @@ private:
   ServerConfig config_;
   HardenedServer http_;
   MapStore maps_;
+  RunStore saved_runs_;  // ended runs on disk (before runs_: runs save into it as they end)
   RunManager runs_;
   StreamSlots streams_;
   Context ctx_;

@@ -231,3 +231,56 @@ TEST(HttpEdges, TheMapListComesFromAnIndexAndSavedMapsAreCompact) {
 }
 
 }  // namespace hexplan::test
+
+namespace hexplan::test {
+
+// Ended runs are kept on disk with the user's maps: after a restart a link to one still
+// opens (its summary and plan, the picture), its id is never handed out again, and the
+// controls answer as for any ended run.
+TEST(HttpEdges, EndedRunsSurviveARestart) {
+  const fs::path maps = fs::temp_directory_path() / ("hexplan-runs-" + std::to_string(::getpid()));
+  fs::remove_all(maps);
+  const auto serve = [&](const std::function<void(int)>& body) {
+    http::ServerConfig cfg;
+    cfg.port = 0;
+    cfg.maps_dir = maps;
+    cfg.web_dir = maps;
+    http::Server server(cfg);
+    const int port = server.bind();
+    std::thread t([&] { server.run(); });
+    body(port);
+    server.stop();
+    t.join();
+  };
+  std::string id;
+  json before;
+  serve([&](int port) {
+    id = create_run(port, {{"map", small_map()}, {"method", "free-gait"}, {"seed", 4}});
+    before = wait_run_end(port, id);
+  });
+  ASSERT_EQ(before["status"], "finished");
+  EXPECT_TRUE(fs::exists(maps / ".runs" / (id + ".json")));
+  serve([&](int port) {
+    const Reply r = get(port, "/api/runs/" + id);
+    ASSERT_EQ(r.status, 200) << r.body;
+    EXPECT_EQ(r.json_body["status"], "finished");
+    EXPECT_EQ(r.json_body["plan"], before["plan"]) << "the same plan, as it was";
+    EXPECT_EQ(r.json_body["result"], before["result"]);
+    EXPECT_TRUE(get(port, "/api/runs/" + id + "?tree=1").json_body["tree"].is_null());
+    EXPECT_EQ(del(port, "/api/runs/" + id).json_body["status"], "finished");
+    EXPECT_EQ(post(port, "/api/runs/" + id + "/step", json::object()).status, 409);
+#ifdef HEXPLAN_TEST_RENDER
+    const Reply png = get(port, "/api/runs/" + id + "/image.png?view=gait&w=200&h=100");
+    EXPECT_EQ(png.status, 200) << png.body;
+    EXPECT_EQ(png.body.substr(1, 3), "PNG");
+#endif
+    const std::string next = create_run(port, {{"map", small_map()}, {"method", "free-gait"}});
+    EXPECT_NE(next, id);
+    wait_run_end(port, next);
+    EXPECT_EQ(get(port, "/api/runs/r0000000000000000").status, 404);
+    EXPECT_EQ(get(port, "/api/runs/..%2f..%2fetc").status, 404);
+  });
+  fs::remove_all(maps);
+}
+
+}  // namespace hexplan::test
