@@ -41,6 +41,7 @@ export const api = {
   maps: () => request('GET', '/api/maps'),
   map: (name) => request('GET', `/api/maps/${encodeURIComponent(name)}`),
   saveMap: (name, map) => request('PUT', `/api/maps/${encodeURIComponent(name)}`, map),
+  deleteMap: (name) => request('DELETE', `/api/maps/${encodeURIComponent(name)}`),
   randomMap: (count, seed) => request('POST', '/api/maps/random', { count, seed }),
   createRun: (body) => request('POST', '/api/runs', body),
   run: (id, tree = false) => request('GET', `/api/runs/${encodeURIComponent(id)}${tree ? '?tree=1' : ''}`),
