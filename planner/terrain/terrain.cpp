@@ -15,6 +15,106 @@ std::uint64_t point_key(const Vec2& p) {
   const auto qy = static_cast<std::int64_t>(std::llround(p.y() * 1e7));
   return static_cast<std::uint64_t>(qx) * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(qy);
 }
+
+constexpr double kShapeTol = 1e-9;   // Shape::contains' default tolerance, m
+constexpr double kSlack = 1e-7;      // m, widens candidate ranges past rounding
+
+// One shape on one grid row y: answers Shape::contains(p, closed) for the points of that
+// row, exactly (the same comparisons on the same numbers), in O(log E) per point for a
+// polygon of E edges instead of O(E): the even-odd crossings of the row are computed once
+// and sorted, and the boundary test (distance to an edge <= tol) runs only against the
+// edges that pass within tol of the point's x (found by a pointer walking the row).
+class RowShape {
+public:
+  RowShape(const Shape& shape, double y) : shape_(shape) {
+    const auto [mn, mx] = shape.bounds();
+    xlo_ = mn.x() - kShapeTol - kSlack;
+    xhi_ = mx.x() + kShapeTol + kSlack;
+    if (shape.kind != Shape::Kind::Polygon) return;
+    const auto& v = shape.vertices;
+    const std::size_t n = v.size();
+    for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+      const Vec2& a = v[i];
+      const Vec2& b = v[j];
+      // As Shape::contains: a = vertices[i], b = vertices[j], the same expression.
+      if ((a.y() > y) != (b.y() > y)) crossings_.push_back((b.x() - a.x()) * (y - a.y()) / (b.y() - a.y()) + a.x());
+    }
+    std::sort(crossings_.begin(), crossings_.end());
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2& a = v[i];
+      const Vec2& b = v[(i + 1) % n];
+      const double lo_y = std::min(a.y(), b.y()), hi_y = std::max(a.y(), b.y());
+      if (y < lo_y - kShapeTol - kSlack || y > hi_y + kShapeTol + kSlack) continue;
+      // The x-range of the part of the edge within tol of the row (a superset), widened by tol.
+      double x0 = std::min(a.x(), b.x()), x1 = std::max(a.x(), b.x());
+      if (b.y() != a.y()) {
+        const double t0 = std::clamp((y - kShapeTol - kSlack - a.y()) / (b.y() - a.y()), 0.0, 1.0);
+        const double t1 = std::clamp((y + kShapeTol + kSlack - a.y()) / (b.y() - a.y()), 0.0, 1.0);
+        const double xa = a.x() + t0 * (b.x() - a.x()), xb = a.x() + t1 * (b.x() - a.x());
+        x0 = std::min(xa, xb);
+        x1 = std::max(xa, xb);
+      }
+      near_.push_back({x0 - kShapeTol - kSlack, x1 + kShapeTol + kSlack, static_cast<std::uint32_t>(i)});
+    }
+    std::sort(near_.begin(), near_.end(), [](const Near& p, const Near& q) { return p.lo < q.lo; });
+  }
+
+  // Points must come in increasing x (a row is scanned left to right; skipping is fine).
+  bool contains(const Vec2& p, bool closed) {
+    if (p.x() < xlo_ || p.x() > xhi_) return false;
+    if (shape_.kind != Shape::Kind::Polygon) return shape_.contains(p, closed);
+    // Boundary first, as Shape::contains: an edge within tol decides.
+    while (next_ < near_.size() && near_[next_].lo <= p.x()) active_.push_back(near_[next_++]);
+    for (std::size_t k = 0; k < active_.size();) {
+      const Near& e = active_[k];
+      if (e.hi < p.x()) {  // passed: never again on this row
+        active_[k] = active_.back();
+        active_.pop_back();
+        continue;
+      }
+      const auto& v = shape_.vertices;
+      const Vec2& a = v[e.edge];
+      const Vec2& b = v[(e.edge + 1) % v.size()];
+      const Vec2 ab = b - a;
+      const double len2 = ab.squaredNorm();
+      const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      if ((a + u * ab - p).norm() <= kShapeTol) return closed;
+      ++k;
+    }
+    // Even-odd: the crossings to the right of p.
+    const auto right = crossings_.end() - std::upper_bound(crossings_.begin(), crossings_.end(), p.x());
+    return (right % 2) == 1;
+  }
+
+private:
+  struct Near {
+    double lo, hi;
+    std::uint32_t edge;
+  };
+  const Shape& shape_;
+  double xlo_ = 0, xhi_ = 0;
+  std::vector<double> crossings_;
+  std::vector<Near> near_;
+  std::vector<Near> active_;
+  std::size_t next_ = 0;
+};
+
+// The work of resolving a region's grid against its holes, in shape-row and point-shape
+// tests: bounded by kMaxTerrainWork so that no map takes much more than a second to build.
+double region_work(const Shape& region, const std::vector<const Shape*>& holes, double res, long i0, long i1, long j0,
+                   long j1) {
+  const double rows = static_cast<double>(j1 - j0 + 1);
+  const double cols = static_cast<double>(i1 - i0 + 1);
+  const auto edges = [](const Shape& s) { return s.kind == Shape::Kind::Polygon ? static_cast<double>(s.vertices.size()) : 1.0; };
+  double work = rows * edges(region) + rows * cols;
+  for (const Shape* h : holes) {
+    const auto [mn, mx] = h->bounds();
+    const double hr = std::min(rows, (mx.y() - mn.y()) / res + 2);
+    const double hc = std::min(cols, (mx.x() - mn.x()) / res + 2);
+    work += hr * edges(*h) + hr * hc;  // its rows, then the points in its bounds
+  }
+  return work;
+}
 }  // namespace
 
 Terrain::Terrain(MapSpec spec, const std::vector<Vec2>& start_pad) : spec_(std::move(spec)) {
@@ -34,22 +134,55 @@ Terrain::Terrain(MapSpec spec, const std::vector<Vec2>& start_pad) : spec_(std::
   };
   for (const Vec2& p : spec_.points) add(p);
   const double res = spec_.resolution;
+  // Region grid points, minus holes, scanned row by row (RowShape): a polygon costs its
+  // edges once per row, not once per point, and a hole only the rows and points within
+  // its bounds. Points are added in the order of the old point-by-point scan (columns
+  // outer, rows inner), so foothold ids do not depend on how the holes are tested.
+  double work = 0;
   for (const Shape& region : spec_.regions) {
     const auto [mn, mx] = region.bounds();
     const long i0 = std::lround(std::ceil(mn.x() / res - 1e-9)), i1 = std::lround(std::floor(mx.x() / res + 1e-9));
     const long j0 = std::lround(std::ceil(mn.y() / res - 1e-9)), j1 = std::lround(std::floor(mx.y() / res + 1e-9));
-    if (i1 >= i0 && j1 >= j0 &&
-        static_cast<double>(i1 - i0 + 1) * static_cast<double>(j1 - j0 + 1) > 4.0 * kMaxMapPoints)
+    if (i1 < i0 || j1 < j0) continue;
+    if (static_cast<double>(i1 - i0 + 1) * static_cast<double>(j1 - j0 + 1) > 4.0 * kMaxMapPoints)
       throw std::invalid_argument("a region spans more than " + std::to_string(4 * kMaxMapPoints) +
                                   " grid points; use a coarser resolution");
-    for (long i = i0; i <= i1; ++i)
-      for (long j = j0; j <= j1; ++j) {
-        const Vec2 p(static_cast<double>(i) * res, static_cast<double>(j) * res);
-        if (!region.contains(p, true)) continue;
-        bool in_hole = false;
-        for (const Shape& hole : spec_.holes) in_hole = in_hole || hole.contains(p, false);
-        if (!in_hole) add(p);
+    std::vector<const Shape*> holes;  // the holes whose bounds meet the region's
+    for (const Shape& hole : spec_.holes) {
+      const auto [hn, hx] = hole.bounds();
+      if (hx.x() + kSlack >= mn.x() && hn.x() - kSlack <= mx.x() && hx.y() + kSlack >= mn.y() && hn.y() - kSlack <= mx.y())
+        holes.push_back(&hole);
+    }
+    work += region_work(region, holes, res, i0, i1, j0, j1);
+    if (work > kMaxTerrainWork)
+      throw std::invalid_argument("the map's regions and holes need more than " +
+                                  std::to_string(static_cast<long long>(kMaxTerrainWork)) +
+                                  " shape tests to resolve (the limit, about a second of work); use fewer or smaller "
+                                  "holes, fewer polygon vertices or a coarser resolution");
+    std::vector<std::vector<long>> kept(static_cast<std::size_t>(i1 - i0 + 1));  // rows kept, per column
+    for (long j = j0; j <= j1; ++j) {
+      const double y = static_cast<double>(j) * res;
+      RowShape row_region(region, y);
+      std::vector<RowShape> row_holes;
+      for (const Shape* h : holes) {
+        const auto [hn, hx] = h->bounds();
+        if (y >= hn.y() - kShapeTol - kSlack && y <= hx.y() + kShapeTol + kSlack) row_holes.emplace_back(*h, y);
       }
+      for (long i = i0; i <= i1; ++i) {
+        const Vec2 p(static_cast<double>(i) * res, y);
+        if (!row_region.contains(p, true)) continue;
+        bool in_hole = false;
+        for (RowShape& h : row_holes)
+          if (h.contains(p, false)) {
+            in_hole = true;
+            break;
+          }
+        if (!in_hole) kept[static_cast<std::size_t>(i - i0)].push_back(j);
+      }
+    }
+    for (long i = i0; i <= i1; ++i)
+      for (long j : kept[static_cast<std::size_t>(i - i0)])
+        add(Vec2(static_cast<double>(i) * res, static_cast<double>(j) * res));
   }
   for (const Vec2& p : start_pad) start_pad_ids_.push_back(add(p));
   build_index();

@@ -12,12 +12,18 @@ namespace hexplan {
 using FootholdId = std::int32_t;
 constexpr FootholdId kNoFoothold = -1;  // a leg held up
 
+// The most shape tests resolving a map's regions and holes may take (rows of each shape
+// times its edges, plus the grid points within each shape's bounds): about a second of
+// work. A map past it is refused (std::invalid_argument naming the limit).
+constexpr double kMaxTerrainWork = 5e7;
+
 class Terrain {
 public:
   // Resolves the map: explicit points, then the region grid points (multiples of the
   // resolution inside a region and in no hole), then the start pad; coincident points
   // (closer than 1e-7 m) are kept once. Throws std::invalid_argument when the resolved map
-  // exceeds kMaxMapPoints.
+  // exceeds kMaxMapPoints or its regions and holes exceed kMaxTerrainWork. Holes and
+  // polygon regions are tested row by row of the grid (O(log edges) per point).
   Terrain(MapSpec spec, const std::vector<Vec2>& start_pad);
 
   const MapSpec& spec() const { return spec_; }

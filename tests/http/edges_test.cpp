@@ -284,3 +284,24 @@ TEST(HttpEdges, EndedRunsSurviveARestart) {
 }
 
 }  // namespace hexplan::test
+
+namespace hexplan::test {
+
+// Item 4: a map whose regions and holes would take more than about a second to resolve is
+// 422, naming the limit, at once (before, one such request held its handler for minutes).
+// 300 holes each covering the region of 1000 x 200 grid points: 300 x 200,000 = 6e7 tests.
+TEST(HttpEdges, AMapPastTheTerrainComplexityLimitIs422) {
+  TestServer server;
+  json m = small_map();
+  m["bounds"] = {{"xmin", -1}, {"xmax", 100}, {"ymin", -1}, {"ymax", 20}};
+  m["regions"] = json::array({{{"shape", "rect"}, {"min", {0, 0}}, {"max", {99.9, 19.9}}}});
+  m["holes"] = json::array();
+  for (int k = 0; k < 300; ++k) m["holes"].push_back({{"shape", "rect"}, {"min", {0, 0}}, {"max", {99.9, 19.9}}});
+  const Reply r = post(server.port(), "/api/runs", {{"map", m}, {"method", "tripod"}});
+  EXPECT_EQ(r.status, 422) << r.body;
+  EXPECT_EQ(r.field(), "map");
+  EXPECT_NE(r.body.find("50000000 shape tests"), std::string::npos) << r.body;
+  EXPECT_EQ(get(server.port(), "/api/health").json_body["runs"], 0);
+}
+
+}  // namespace hexplan::test

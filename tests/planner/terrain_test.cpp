@@ -1,0 +1,173 @@
+// The terrain's region and hole tests (issue 13, item 4): resolved row by row of the grid,
+// they give exactly the footholds of the point-by-point definition (every grid point
+// tested against every shape), boundaries included, and a map too complex to resolve in
+// about a second is refused naming the limit.
+#include "core/random.h"
+#include "terrain/terrain.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <set>
+
+using namespace hexplan;
+
+namespace {
+
+// The definition, point by point (what Terrain did before its row scan): explicit points,
+// then for each region the grid points in it (closed) and in no hole (open), columns outer,
+// then the start pad; coincident points kept once.
+std::vector<Vec2> reference_footholds(MapSpec m, const std::vector<Vec2>& pad) {
+  // Coincident points are kept once under the key Terrain uses (one hash word of the
+  // point quantized to 1e-7 m; note that distinct points can share it, e.g. (0.5, 0.5)
+  // and (-0.5, -0.5): a separate issue, reported, not what this test is about).
+  std::vector<Vec2> out;
+  std::set<std::uint64_t> seen;
+  const auto add = [&](const Vec2& p) {
+    const auto qx = static_cast<std::int64_t>(std::llround(p.x() * 1e7));
+    const auto qy = static_cast<std::int64_t>(std::llround(p.y() * 1e7));
+    const std::uint64_t key = static_cast<std::uint64_t>(qx) * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(qy);
+    if (seen.insert(key).second) out.push_back(p);
+  };
+  for (const Vec2& p : m.points) add(p);
+  const double res = m.resolution;
+  for (const Shape& region : m.regions) {
+    const auto [mn, mx] = region.bounds();
+    const long i0 = std::lround(std::ceil(mn.x() / res - 1e-9)), i1 = std::lround(std::floor(mx.x() / res + 1e-9));
+    const long j0 = std::lround(std::ceil(mn.y() / res - 1e-9)), j1 = std::lround(std::floor(mx.y() / res + 1e-9));
+    for (long i = i0; i <= i1; ++i)
+      for (long j = j0; j <= j1; ++j) {
+        const Vec2 p(static_cast<double>(i) * res, static_cast<double>(j) * res);
+        if (!region.contains(p, true)) continue;
+        bool in_hole = false;
+        for (const Shape& hole : m.holes) in_hole = in_hole || hole.contains(p, false);
+        if (!in_hole) add(p);
+      }
+  }
+  for (const Vec2& p : pad) add(p);
+  return out;
+}
+
+Shape rect(double x0, double y0, double x1, double y1) {
+  Shape s;
+  s.min = Vec2(x0, y0);
+  s.max = Vec2(x1, y1);
+  return s;
+}
+
+Shape polygon(std::vector<Vec2> v) {
+  Shape s;
+  s.kind = Shape::Kind::Polygon;
+  s.vertices = std::move(v);
+  return s;
+}
+
+// The outline of [x0, x1] x [y0, y1] with `per_side` vertices on each side.
+Shape square_polygon(double x0, double y0, double x1, double y1, int per_side) {
+  std::vector<Vec2> v;
+  for (int k = 0; k < per_side; ++k) v.emplace_back(x0 + (x1 - x0) * k / per_side, y0);
+  for (int k = 0; k < per_side; ++k) v.emplace_back(x1, y0 + (y1 - y0) * k / per_side);
+  for (int k = 0; k < per_side; ++k) v.emplace_back(x1 - (x1 - x0) * k / per_side, y1);
+  for (int k = 0; k < per_side; ++k) v.emplace_back(x0, y1 - (y1 - y0) * k / per_side);
+  return polygon(std::move(v));
+}
+
+// A random polygon: a star around c (self-intersections allowed: even-odd decides), some
+// vertices snapped to grid points so that edges run along and through grid lines.
+Shape random_polygon(Rng& rng, const Vec2& c, double radius, int n, double res) {
+  std::vector<Vec2> v;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2 * M_PI * (k + rng.uniform(0, 0.9)) / n;
+    const double r = radius * rng.uniform(0.2, 1.0);
+    Vec2 p = c + r * Vec2(std::cos(a), std::sin(a));
+    if (rng.uniform(0, 1) < 0.4) p = Vec2(std::round(p.x() / res) * res, std::round(p.y() / res) * res);
+    v.push_back(p);
+  }
+  return polygon(std::move(v));
+}
+
+}  // namespace
+
+TEST(TerrainRows, RandomRegionsAndHolesGiveExactlyThePointByPointFootholds) {
+  Rng rng(20261215);
+  for (int trial = 0; trial < 60; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    MapSpec m;
+    m.resolution = trial % 3 == 0 ? 0.1 : (trial % 3 == 1 ? 0.05 : 0.25);
+    const double res = m.resolution;
+    for (int k = 0; k < 1 + trial % 3; ++k) {
+      const Vec2 c(rng.uniform(-3, 3), rng.uniform(-2, 2));
+      if (k % 2 == 0) m.regions.push_back(random_polygon(rng, c, rng.uniform(1, 3), 3 + static_cast<int>(rng.uniform(0, 40)), res));
+      else m.regions.push_back(rect(c.x() - 1, c.y() - 1, c.x() + 1.5, c.y() + 0.5));
+    }
+    for (int k = 0; k < trial % 7; ++k) {
+      const Vec2 c(rng.uniform(-3, 3), rng.uniform(-2, 2));
+      switch (k % 3) {
+        case 0: m.holes.push_back(random_polygon(rng, c, rng.uniform(0.3, 1.5), 3 + static_cast<int>(rng.uniform(0, 60)), res)); break;
+        case 1: {  // a rect with its sides on grid lines (boundary points stay)
+          const double x0 = std::round(c.x() / res) * res, y0 = std::round(c.y() / res) * res;
+          m.holes.push_back(rect(x0, y0, x0 + 4 * res, y0 + 3 * res));
+          break;
+        }
+        default: {
+          Shape s;
+          s.kind = Shape::Kind::Circle;
+          s.center = Vec2(std::round(c.x() / res) * res, std::round(c.y() / res) * res);
+          s.radius = 3 * res;  // grid points exactly on the circle stay
+          m.holes.push_back(s);
+        }
+      }
+    }
+    // A hole along grid lines, as a polygon: its boundary points (on the grid) stay.
+    if (trial % 4 == 0) m.holes.push_back(square_polygon(0, 0, 10 * res, 6 * res, 5));
+    m.points = {Vec2(0, 0), Vec2(0.123, 0.456)};
+    const std::vector<Vec2> pad = {Vec2(0.5, 0.5), Vec2(-9, -9)};
+    const Terrain t(m, pad);
+    const std::vector<Vec2> expected = reference_footholds(m, pad);
+    if (t.size() != expected.size()) {
+      std::set<std::pair<double, double>> a, b;
+      for (const Vec2& p : t.footholds()) a.insert({p.x(), p.y()});
+      for (const Vec2& p : expected) b.insert({p.x(), p.y()});
+      for (const auto& p : b)
+        if (!a.count(p)) ADD_FAILURE() << "missing " << p.first << " " << p.second;
+      for (const auto& p : a)
+        if (!b.count(p)) ADD_FAILURE() << "extra " << p.first << " " << p.second;
+    }
+    ASSERT_EQ(t.size(), expected.size());
+    for (std::size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(t.footholds()[i], expected[i]) << "foothold " << i;
+  }
+}
+
+// The probe's case, scaled to a test: 170 holes of 1,000 vertices each (squares, 250 per
+// side). Point by point that is 18,711 grid points x 170,000 edges; by rows each hole
+// costs its few rows. The count follows from the geometry: the region [0, 170] x [0, 1]
+// at 0.1 m has 1701 x 11 grid points; each open hole (k + 0.25, k + 0.75) x (0.25, 0.75)
+// holds x in {k+0.3 .. k+0.7} x y in {0.3 .. 0.7}: 5 x 5 points.
+TEST(TerrainRows, ManyHolesOfAThousandVerticesResolveThroughTheRows) {
+  MapSpec m;
+  m.resolution = 0.1;
+  m.regions.push_back(rect(0, 0, 170, 1));
+  for (int k = 0; k < 170; ++k) m.holes.push_back(square_polygon(k + 0.25, 0.25, k + 0.75, 0.75, 250));
+  const Terrain t(m, {});
+  EXPECT_EQ(t.size(), 1701u * 11u - 170u * 25u);
+  EXPECT_EQ(t.find(Vec2(0.5, 0.5), 1e-6), kNoFoothold);
+  EXPECT_NE(t.find(Vec2(0.2, 0.5), 1e-6), kNoFoothold);
+}
+
+// Past kMaxTerrainWork the map is refused before any work, naming the limit: here 1000
+// holes of 1,000 vertices each spanning a region of 2000 x 100 grid points (at least
+// 1000 x (100 rows x 1000 edges) = 1e8 shape tests).
+TEST(TerrainRows, AMapPastTheComplexityLimitIsRefusedNamingIt) {
+  MapSpec m;
+  m.resolution = 0.1;
+  m.regions.push_back(rect(0, 0, 199.9, 9.9));
+  for (int k = 0; k < 1000; ++k) m.holes.push_back(square_polygon(0.05, 0.05, 199.85, 9.85, 250));
+  try {
+    const Terrain t(m, {});
+    ADD_FAILURE() << "a map past the limit was resolved";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("50000000 shape tests"), std::string::npos) << what;
+  }
+}
