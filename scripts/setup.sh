@@ -7,6 +7,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 # Debian packages the build and the tests need. Only the missing ones are installed.
 APT_PACKAGES=(cmake g++ make pkg-config libeigen3-dev nlohmann-json3-dev libcpp-httplib-dev
               libosmesa6-dev libpng-dev libgtest-dev libstb-dev fonts-dejavu-core)
+# Test only (issue 13): the libFuzzer targets of tests/fuzz (scripts/fuzz).
+APT_PACKAGES+=(clang libclang-rt-14-dev)
 
 need_apt() {
   local missing=()

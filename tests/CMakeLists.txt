@@ -24,3 +24,8 @@ foreach(sub render http bench_bookkeeping)
     add_subdirectory(${sub})
   endif()
 endforeach()
+
+# Short libFuzzer runs of tests/fuzz (3 s per target from the committed seed corpus):
+# scripts/fuzz builds build-fuzz/ with clang (ASan + libFuzzer) and fails on any finding.
+add_test(NAME fuzz_smoke COMMAND ${HEXPLAN_SOURCE_ROOT}/scripts/fuzz --seconds 3)
+set_tests_properties(fuzz_smoke PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)

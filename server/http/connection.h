@@ -54,6 +54,9 @@ public:
   }
   // Raises the listen backlog (after bind).
   void widen_backlog(int backlog);
+  // Serves one already-connected socket as an accepted connection, then closes it (the
+  // fuzz target feeds requests this way; the server must be bound).
+  void serve_socket(int sock) { process_and_close_socket(sock); }
 
 private:
   bool process_and_close_socket(socket_t sock) override;

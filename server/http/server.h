@@ -57,6 +57,9 @@ public:
   void run();   // serves until stop()
   void stop();  // ends streams and runs, then the listener; idempotent
   int port() const { return port_; }
+  // One connection on a connected socket, served on the calling thread, then closed
+  // (tests/fuzz; needs bind(), not run()).
+  void serve_connection(int fd) { http_.serve_socket(fd); }
   std::string url() const;
 
 private:
