@@ -15,6 +15,7 @@ add_library(hexplan_http STATIC
   run_views.cpp
   run_manager.cpp
   run_store.cpp
+  big_reads.cpp
   event_stream.cpp
   routes_meta.cpp
   routes_runs.cpp

@@ -20,6 +20,10 @@ struct StreamState {
 
   std::shared_ptr<Run> run;
   StreamSlots& slots;
+  // A snapshot being written: its parts, the writer of its nodes, its share of the budget.
+  std::unique_ptr<Run::SnapshotParts> snap;
+  std::unique_ptr<SnapshotNodesWriter> nodes;
+  std::shared_ptr<ReadBudget::Ticket> ticket;
   std::uint64_t cursor = 0;  // the last seq the client has
   bool need_snapshot = true;
   bool first = true;
@@ -54,7 +58,7 @@ std::string message(std::uint64_t id, const std::string& events, bool first) {
 }  // namespace
 
 void serve_events(const httplib::Request& req, httplib::Response& res, std::shared_ptr<Run> run, StreamSlots& slots,
-                  const HardenedServer& server, const Limits& limits) {
+                  ReadBudget& reads, const HardenedServer& server, const Limits& limits) {
   std::uint64_t resume_at = 0;
   const bool resume = last_event_id(req, resume_at);
   std::uint64_t final_seq = 0;
@@ -73,21 +77,40 @@ void serve_events(const httplib::Request& req, httplib::Response& res, std::shar
     st->cursor = resume_at;
     st->need_snapshot = false;  // unless the log no longer holds what follows (Gap below)
   }
+  if (st->need_snapshot) {
+    st->ticket = reads.try_acquire(tree_read_bytes(st->run->tree_size()));
+    if (!st->ticket) throw busy_error(res, "the snapshot of run " + st->run->id(), limits);
+  }
   res.set_header("Cache-Control", "no-store");
   res.set_header("X-Accel-Buffering", "no");
   res.set_chunked_content_provider(
-      "text/event-stream", [st, &server, &limits](size_t, httplib::DataSink& sink) -> bool {
+      "text/event-stream", [st, &server, &limits, &reads](size_t, httplib::DataSink& sink) -> bool {
         try {
           const Connection* conn = current_connection();
           if (server.stopping() || (conn && conn->peer_gone())) return false;
           EventLog& log = st->run->log();
-          if (st->need_snapshot) {
-            std::uint64_t seq = 0;
-            const std::string fields = st->run->snapshot(seq);
-            std::string event = "{\"seq\":" + std::to_string(seq) + ",\"type\":\"snapshot\"," + fields + "}";
-            if (!write(sink, message(seq, event, st->first))) return false;
+          if (st->need_snapshot && !st->snap) {
+            // One SSE message, written in pieces: the head, the nodes (at most kPieceBytes
+            // a write), the tail. Only the tree's compact records are held meanwhile.
+            if (!st->ticket) st->ticket = reads.try_acquire(tree_read_bytes(st->run->tree_size()));
+            if (!st->ticket) return false;  // a later snapshot (the stream fell behind): the client reconnects
+            st->snap = std::make_unique<Run::SnapshotParts>(st->run->snapshot());
+            st->ticket->grow_to(tree_read_bytes(st->snap->nodes->size()));
+            st->nodes = std::make_unique<SnapshotNodesWriter>(st->snap->nodes);
+            const std::string seq = std::to_string(st->snap->seq);
+            std::string m = st->first ? "retry: 2000\n" : "";
+            m += "id: " + seq + "\nevent: batch\ndata: [{\"seq\":" + seq + ",\"type\":\"snapshot\"," + st->snap->head;
+            return write(sink, m);
+          }
+          if (st->snap) {
+            std::string piece;
+            if (st->nodes->next(piece)) return write(sink, piece);
+            if (!write(sink, st->snap->tail + "}]\n\n")) return false;
+            st->cursor = st->snap->seq;
+            st->snap.reset();
+            st->nodes.reset();
+            st->ticket.reset();
             st->first = st->need_snapshot = false;
-            st->cursor = seq;
             st->last_write = st->last_event = Clock::now();
             st->next_flush = st->last_write + limits.batch_interval;
             return true;

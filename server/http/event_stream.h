@@ -6,6 +6,7 @@
 // Batches go out every Limits::batch_interval while events are pending, at once when a
 // step request completes, the run pauses or ends. The stream ends after `finished`, when
 // the client goes away (seen within one batch interval) or when the server stops.
+#include "http/big_reads.h"
 #include "http/connection.h"
 #include "http/run_manager.h"
 
@@ -34,7 +35,8 @@ private:
 // Answers the events request for `run`: 204 when Last-Event-ID is at or past the end of an
 // ended run (an EventSource stops reconnecting), 503 when every slot is taken, else the
 // stream.
+// The snapshot counts against `reads` while it is written (503 busy when it would pass).
 void serve_events(const httplib::Request& req, httplib::Response& res, std::shared_ptr<Run> run,
-                  StreamSlots& slots, const HardenedServer& server, const Limits& limits);
+                  StreamSlots& slots, ReadBudget& reads, const HardenedServer& server, const Limits& limits);
 
 }  // namespace hexplan::http

@@ -36,6 +36,10 @@ struct Limits {
   int max_run_threads = 1;
   int max_step_iterations = 10000;   // per POST /step
   std::uint64_t retained_tree_nodes = 4000000;  // tree nodes kept over all finished runs
+  // Search-tree records held by reads in progress (snapshots, ?tree=1, tree pictures) at
+  // once, 64 bytes a node: past it a read is 503 busy (see big_reads.h).
+  std::size_t big_read_bytes = 512u << 20;
+  int max_renders = 2;  // pictures rendered at once; the next is 503 busy at once
   // Events
   std::chrono::milliseconds batch_interval{50};  // SSE batches are flushed this often
   std::chrono::milliseconds progress_interval{200};  // `progress` events while running
@@ -60,7 +64,9 @@ struct Limits {
   // Tests only: called at named points of a run's life (run id, point), on the thread that
   // reaches them, so a test can make a race happen in a chosen order. Points: "resumed"
   // (resume() has set the run running, before it wakes the worker), "last_iteration" (the
-  // worker's iteration ended the run, plan lock held, before the run is marked ended).
+  // worker's iteration ended the run, plan lock held, before the run is marked ended),
+  // "tree_read" (a ?tree=1 answer holds its share of big_read_bytes, before it writes),
+  // "render" (a picture holds a render slot, before it renders).
   std::function<void(const std::string&, const char*)> test_hook;
 };
 

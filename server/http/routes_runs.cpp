@@ -69,7 +69,35 @@ void add_run_routes(Context& ctx) {
     }
     const auto run = ctx.runs.get(id);
     run->touch();
-    send_json(res, 200, run->summary(true, tree));
+    if (!tree) return send_json(res, 200, run->summary(true, false));
+    // The tree is streamed from a copy of its records, counted against the read budget.
+    auto ticket = ctx.reads.try_acquire(tree_read_bytes(run->tree_size()));
+    if (!ticket) throw busy_error(res, "the tree of run " + id, ctx.limits);
+    const auto nodes = run->tree_copy();
+    if (nodes) ticket->grow_to(tree_read_bytes(nodes->size()));
+    std::string head = dump_json(run->summary(true, false));
+    head.pop_back();  // the closing brace: "tree" follows
+    head += ",\"tree\":";
+    if (!nodes) return res.set_content(head + "null}", "application/json");
+    res.status = 200;
+    res.set_header("Cache-Control", "no-store");
+    auto writer = std::make_shared<TreeColumnsWriter>(nodes);
+    auto stage = std::make_shared<int>(0);  // 0: head, 1: columns, 2: done
+    res.set_chunked_content_provider("application/json", [&ctx, id, ticket, writer, stage, head](size_t, httplib::DataSink& sink) {
+      if (*stage == 0) {
+        *stage = 1;
+        if (ctx.limits.test_hook) ctx.limits.test_hook(id, "tree_read");  // the ticket is held
+        return sink.write(head.data(), head.size());
+      }
+      std::string piece;
+      if (*stage == 1 && writer->next(piece)) return sink.write(piece.data(), piece.size());
+      if (*stage == 1) {
+        *stage = 2;
+        if (!sink.write("}", 1)) return false;
+      }
+      sink.done();
+      return true;
+    });
   }));
   http.Delete(R"(/api/runs/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     if (auto saved = saved_run(ctx, req.matches[1]))  // ended: cancel changes nothing
@@ -110,7 +138,7 @@ void add_run_routes(Context& ctx) {
     send_json(res, 200, run->summary());
   }));
   http.Get(R"(/api/runs/([^/]+)/events)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
-    serve_events(req, res, ctx.runs.get(req.matches[1]), ctx.streams, ctx.http, ctx.limits);
+    serve_events(req, res, ctx.runs.get(req.matches[1]), ctx.streams, ctx.reads, ctx.http, ctx.limits);
   }));
 
 #ifdef HEXPLAN_HTTP_RENDER
@@ -122,6 +150,23 @@ void add_run_routes(Context& ctx) {
     const auto size = render::default_size(view);
     const int w = int_param(req, "w", size.first, render::kMinImageSide, render::kMaxImageSide);
     const int h = int_param(req, "h", size.second, render::kMinImageSide, render::kMaxImageSide);
+    // A bounded renderer: at most max_renders pictures at once (one GL context serves
+    // them in turn); the next is refused at once rather than holding a worker thread.
+    struct RenderSlot {
+      std::atomic<int>& n;
+      ~RenderSlot() { --n; }
+    };
+    if (++ctx.renders > ctx.limits.max_renders) {
+      --ctx.renders;
+      res.set_header("Retry-After", "2");
+      throw ApiError(503, "busy", "the renderer is already drawing " + std::to_string(ctx.limits.max_renders) +
+                                      " pictures; retry shortly");
+    }
+    const RenderSlot slot{ctx.renders};
+    auto ticket = ctx.reads.try_acquire(tree_read_bytes(saved ? 0 : run->tree_size()) +
+                                        static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 16);
+    if (!ticket) throw busy_error(res, "a picture of run " + id, ctx.limits);
+    if (ctx.limits.test_hook) ctx.limits.test_hook(id, "render");  // the render slot is held
     Plan plan;
     std::vector<TreeNodeRecord> tree;
     if (saved) {

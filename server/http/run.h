@@ -64,8 +64,19 @@ public:
   void shutdown();
 
   EventLog& log() { return log_; }
-  // The snapshot event's members and the seq it describes (docs/api.md "snapshot").
-  std::string snapshot(std::uint64_t& seq) const;
+  // The snapshot event's members and the seq it describes (docs/api.md "snapshot"), in
+  // three parts so that the tree is written piece by piece (big_reads.h): `head` up to and
+  // including `"nodes":[`, the tree's records, and `tail` from the `]` that closes them.
+  struct SnapshotParts {
+    std::uint64_t seq = 0;
+    std::string head;
+    std::shared_ptr<const std::vector<TreeNodeRecord>> nodes;
+    std::string tail;
+  };
+  SnapshotParts snapshot() const;
+  // The tree's records (nullptr once released), and its size as last published.
+  std::shared_ptr<const std::vector<TreeNodeRecord>> tree_copy() const;
+  std::uint64_t tree_size() const;
 
   // For the run manager's bookkeeping.
   Clock::time_point ended_at() const;

@@ -36,16 +36,17 @@ json Run::summary(bool with_plan, bool with_tree) const {
   return j;
 }
 
-std::string Run::snapshot(std::uint64_t& seq) const {
-  std::vector<TreeNodeRecord> tree;
+Run::SnapshotParts Run::snapshot() const {
+  SnapshotParts out;
+  auto tree = std::make_shared<std::vector<TreeNodeRecord>>();
   std::vector<StateRecord> states;
   json root = nullptr, master = json::array();
   bool released = false;
   {
     const auto pl = lock_plan();
-    seq = log_.last_seq();
+    out.seq = log_.last_seq();
     if (run_) {
-      tree = run_->tree_records();
+      *tree = run_->tree_records();
       if (run_->search_root() != kNoNode) root = run_->search_root();
       for (std::uint32_t n : run_->master_branch()) master.push_back(n);
       for (const HexState& s : run_->committed()) states.push_back(run_->record(s));
@@ -55,31 +56,39 @@ std::string Run::snapshot(std::uint64_t& seq) const {
       states = final_plan_.states;
     }
   }
-  std::string out = "\"run\":";
-  out += dump_json(summary(false, false));
-  out += ",\"nodes\":[";
-  for (std::size_t i = 0; i < tree.size(); ++i) {
-    const TreeNodeRecord& r = tree[i];
-    if (i) out += ',';
-    out += '{';
-    out += node_members(r.id, r.parent, r.depth, r.support, r.step, r.advance, r.x, r.y, r.visits, r.value);
-    out += '}';
-  }
-  out += "],\"root\":" + dump_json(root);
-  out += ",\"master_branch\":" + dump_json(master);
-  out += ",\"states\":[";
+  out.nodes = std::move(tree);
+  out.head = "\"run\":";
+  out.head += dump_json(summary(false, false));
+  out.head += ",\"nodes\":[";
+  std::string& t = out.tail;
+  t = "],\"root\":" + dump_json(root);
+  t += ",\"master_branch\":" + dump_json(master);
+  t += ",\"states\":[";
   for (std::size_t k = 0; k < states.size(); ++k) {
-    if (k) out += ',';
-    out += dump_json(io::state_to_json(states[k]));
+    if (k) t += ',';
+    t += dump_json(io::state_to_json(states[k]));
   }
-  out += "],\"gait\":[";
+  t += "],\"gait\":[";
   for (std::size_t k = 1; k < states.size(); ++k) {
-    if (k > 1) out += ',';
-    out += dump_json(gait_row_json(static_cast<int>(k), states[k]));
+    if (k > 1) t += ',';
+    t += dump_json(gait_row_json(static_cast<int>(k), states[k]));
   }
-  out += "],\"tree_released\":";
-  out += released ? "true" : "false";
+  t += "],\"tree_released\":";
+  t += released ? "true" : "false";
   return out;
+}
+
+std::shared_ptr<const std::vector<TreeNodeRecord>> Run::tree_copy() const {
+  const auto pl = lock_plan();
+  if (!run_) return nullptr;
+  return std::make_shared<const std::vector<TreeNodeRecord>>(run_->tree_records());
+}
+
+std::uint64_t Run::tree_size() const {
+  std::lock_guard<std::mutex> sl(state_mu_);
+  if (progress_.is_object() && progress_.contains("tree_size") && progress_["tree_size"].is_number_integer())
+    return progress_["tree_size"].get<std::uint64_t>();
+  return retained_;
 }
 
 void Run::release_tree() {

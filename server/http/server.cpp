@@ -49,7 +49,8 @@ Server::Server(ServerConfig config)
       saved_runs_(config_.maps_dir / ".runs", config_.limits),
       runs_(config_.limits, &saved_runs_),
       streams_(config_.limits.max_streams),
-      ctx_{config_, config_.limits, http_, maps_, runs_, streams_} {
+      reads_(config_.limits.big_read_bytes),
+      ctx_{config_, config_.limits, http_, maps_, runs_, streams_, reads_, renders_} {
   if (config_.web_dir.empty()) config_.web_dir = io::data_root() / "web";
   const Limits& lim = config_.limits;
   const int threads = lim.max_threads;

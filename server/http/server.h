@@ -8,6 +8,7 @@
 //   ...
 //   server.stop();                       // any thread (e.g. a signal thread)
 //   t.join();                            // run() returns once every handler is done (< 2 s)
+#include "http/big_reads.h"
 #include "http/connection.h"
 #include "http/event_stream.h"
 #include "http/limits.h"
@@ -36,6 +37,8 @@ struct Context {
   MapStore& maps;
   RunManager& runs;
   StreamSlots& streams;
+  ReadBudget& reads;          // tree-sized reads in progress (big_reads.h)
+  std::atomic<int>& renders;  // pictures being rendered
 };
 
 void add_meta_routes(Context& ctx);    // health, methods, params, maps   (routes_meta.cpp)
@@ -69,6 +72,8 @@ private:
   RunStore saved_runs_;  // ended runs on disk (before runs_: runs save into it as they end)
   RunManager runs_;
   StreamSlots streams_;
+  ReadBudget reads_;
+  std::atomic<int> renders_{0};
   Context ctx_;
   int port_ = -1;
   std::atomic<bool> stopped_{false};

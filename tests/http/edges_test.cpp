@@ -2,9 +2,12 @@
 // messages, deleting maps, the maps index and compact saved files.
 #include "http_test_util.h"
 
+#include "io/files.h"
+
 #include <sys/stat.h>
 
 #include <fstream>
+#include <future>
 
 namespace hexplan::test {
 
@@ -303,5 +306,95 @@ TEST(HttpEdges, AMapPastTheTerrainComplexityLimitIs422) {
   EXPECT_NE(r.body.find("50000000 shape tests"), std::string::npos) << r.body;
   EXPECT_EQ(get(server.port(), "/api/health").json_body["runs"], 0);
 }
+
+}  // namespace hexplan::test
+
+namespace hexplan::test {
+
+// Item 2: ?tree=1 is written from the tree's records piece by piece, and is exactly the
+// column format of `hexplan plan --tree` (io::tree_to_json of the same, deterministic run).
+TEST(HttpBigReads, TheStreamedTreeIsTheColumnFormat) {
+  TestServer server;
+  const json params = {{"n_samp", 60}};
+  const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "sliding-mcts"}, {"params", params}, {"seed", 5}});
+  wait_run_end(server.port(), id);
+  const Reply r = get(server.port(), "/api/runs/" + id + "?tree=1");
+  ASSERT_EQ(r.status, 200);
+  ASSERT_TRUE(r.json_body.is_object()) << r.body.substr(0, 200);
+  PlanRequest rq;
+  rq.map = io::map_from_json(small_map(), "map");
+  rq.robot = io::load_robot("elspider");
+  rq.method = Method::SlidingMcts;
+  rq.params = io::params_from_json(params);
+  rq.params.time_limit_s = 300;
+  rq.seed = 5;
+  PlanRun local(rq);
+  local.run_to_end();
+  const json expected = io::tree_to_json(local.tree_records());
+  ASSERT_GT(expected["id"].size(), 10u);
+  EXPECT_EQ(r.json_body["tree"], expected);
+  EXPECT_EQ(r.json_body["status"], "finished");
+  EXPECT_TRUE(r.json_body["plan"].is_object());
+}
+
+// Item 2: tree-sized reads in progress are counted against Limits::big_read_bytes; past it
+// the next one is 503 busy with Retry-After at once, and the health check is unaffected.
+TEST(HttpBigReads, ReadsPastTheBudgetAre503AtOnce) {
+  http::Limits limits;
+  limits.big_read_bytes = 1;  // one read at a time (a single read is always allowed)
+  std::atomic<int> port{0};
+  std::promise<void> second_done;
+  auto second = second_done.get_future().share();
+  std::atomic<int> refused_status{0};
+  std::string retry_after;
+  limits.test_hook = [&](const std::string& id, const char* point) {
+    if (std::string(point) != "tree_read" || refused_status) return;
+    // While this read holds its share: another tree read and a stream's snapshot.
+    const Reply r = get(port, "/api/runs/" + id + "?tree=1");
+    refused_status = r.status;
+    retry_after = r.header("Retry-After");
+    SseReader stream(port, "/api/runs/" + id + "/events");
+    EXPECT_EQ(stream.status(), 503);
+    EXPECT_NE(stream.body().find("\"busy\""), std::string::npos) << stream.body();
+    EXPECT_EQ(get(port, "/api/health").status, 200);
+    second_done.set_value();
+  };
+  TestServer server(limits);
+  port = server.port();
+  const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "fast-mcts-random"}});
+  wait_run_end(server.port(), id);
+  const Reply first = get(server.port(), "/api/runs/" + id + "?tree=1");
+  ASSERT_EQ(second.wait_for(10s), std::future_status::ready);
+  EXPECT_EQ(first.status, 200);
+  EXPECT_TRUE(first.json_body["tree"].is_object());
+  EXPECT_EQ(refused_status, 503);
+  EXPECT_EQ(retry_after, "2");
+  EXPECT_EQ(get(server.port(), "/api/runs/" + id + "?tree=1").status, 200) << "the budget is free again";
+}
+
+#ifdef HEXPLAN_TEST_RENDER
+// Item 2: the renderer takes at most max_renders pictures at once; the next is 503 at
+// once (before, 48 big pictures queued on the GL lock and held every worker thread).
+TEST(HttpBigReads, PicturesPastTheRenderSlotsAre503AtOnce) {
+  http::Limits limits;
+  limits.max_renders = 1;
+  std::atomic<int> port{0};
+  std::atomic<int> refused{0}, health{0};
+  std::atomic<bool> done{false};
+  limits.test_hook = [&](const std::string& id, const char* point) {
+    if (std::string(point) != "render" || done.exchange(true)) return;
+    refused = get(port, "/api/runs/" + id + "/image.png?view=top&w=64&h=64").status;
+    health = get(port, "/api/health").status;
+  };
+  TestServer server(limits);
+  port = server.port();
+  const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}});
+  wait_run_end(server.port(), id);
+  const Reply r = get(server.port(), "/api/runs/" + id + "/image.png?view=top&w=64&h=64");
+  EXPECT_EQ(r.status, 200);
+  EXPECT_EQ(refused, 503);
+  EXPECT_EQ(health, 200);
+}
+#endif
 
 }  // namespace hexplan::test

@@ -201,7 +201,13 @@ TEST(HttpRuns, EndedRunsAreKeptBoundedAndTreesReleasedFirst) {
     ids.push_back(create_run(server.port(), {{"map", small_map()}, {"method", "fast-mcts-random"}, {"seed", i + 1}}));
     wait_run_end(server.port(), ids.back());
   }
-  EXPECT_EQ(get(server.port(), "/api/runs/" + ids[0]).status, 404) << "only the newest two ended runs are kept";
+  const json list = get(server.port(), "/api/runs").json_body;
+  ASSERT_EQ(list.size(), 2u) << "only the newest two ended runs are kept in memory";
+  EXPECT_EQ(list[0]["id"], ids[2]);
+  EXPECT_EQ(list[1]["id"], ids[1]);
+  const Reply dropped = get(server.port(), "/api/runs/" + ids[0]);
+  EXPECT_EQ(dropped.status, 200) << "a run dropped from memory still opens from disk";
+  EXPECT_EQ(dropped.json_body["status"], "finished");
   const json kept = get(server.port(), "/api/runs/" + ids[2] + "?tree=1").json_body;
   EXPECT_EQ(kept["status"], "finished");
   EXPECT_TRUE(kept["plan"].is_object()) << "the plan stays when the tree goes";
