@@ -105,11 +105,12 @@ void serve_events(const httplib::Request& req, httplib::Response& res, std::shar
           if (st->snap) {
             std::string piece;
             if (st->nodes->next(piece)) return write(sink, piece);
-            if (!write(sink, st->snap->tail + "}]\n\n")) return false;
+            const std::string tail = st->snap->tail + "}]\n\n";
             st->cursor = st->snap->seq;
             st->snap.reset();
             st->nodes.reset();
-            st->ticket.reset();
+            st->ticket.reset();  // before the last piece: the budget is free once the client has it
+            if (!write(sink, tail)) return false;
             st->first = st->need_snapshot = false;
             st->last_write = st->last_event = Clock::now();
             st->next_flush = st->last_write + limits.batch_interval;

@@ -83,7 +83,10 @@ void add_run_routes(Context& ctx) {
     res.set_header("Cache-Control", "no-store");
     auto writer = std::make_shared<TreeColumnsWriter>(nodes);
     auto stage = std::make_shared<int>(0);  // 0: head, 1: columns, 2: done
-    res.set_chunked_content_provider("application/json", [&ctx, id, ticket, writer, stage, head](size_t, httplib::DataSink& sink) {
+    // The budget is given back as the last byte goes out (before the client can see the
+    // end), not when httplib drops the provider.
+    auto held = std::make_shared<std::shared_ptr<ReadBudget::Ticket>>(std::move(ticket));
+    res.set_chunked_content_provider("application/json", [&ctx, id, held, writer, stage, head](size_t, httplib::DataSink& sink) {
       if (*stage == 0) {
         *stage = 1;
         if (ctx.limits.test_hook) ctx.limits.test_hook(id, "tree_read");  // the ticket is held
@@ -93,6 +96,7 @@ void add_run_routes(Context& ctx) {
       if (*stage == 1 && writer->next(piece)) return sink.write(piece.data(), piece.size());
       if (*stage == 1) {
         *stage = 2;
+        held->reset();
         if (!sink.write("}", 1)) return false;
       }
       sink.done();
