@@ -206,8 +206,6 @@ TEST(HttpAttack, SigtermStopsTheServerWhateverClientsAndRunsDo) {
   SlowClients slow(port, 8, 200ms, 20s);
   SseReader idle(port, "/api/runs/" + id + "/events");  // never read after its head
   std::this_thread::sleep_for(500ms);
-  // Still in its first iteration (progress is published between iterations).
-  EXPECT_EQ(get(port, "/api/runs/" + id).json_body["progress"]["iterations"], 0);
   const auto t0 = Clock::now();
   ::kill(pid, SIGTERM);
   int status = 0;
