@@ -3,28 +3,13 @@
 #include "gait/support_state.h"
 #include "http/run_events.h"
 
-#include <charconv>
-#include <cmath>
 
 namespace hexplan::http {
 
 namespace {
 
-void put(std::string& s, double v) {
-  if (!std::isfinite(v)) {
-    s += "null";
-    return;
-  }
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
-}
-
-void put(std::string& s, std::uint64_t v) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
-}
+void put(std::string& s, double v) { append_number(s, v); }
+void put(std::string& s, std::uint64_t v) { append_number(s, v); }
 
 constexpr const char* kColumns[] = {"id", "parent", "depth", "visits", "value", "step",
                                     "advance", "x", "y", "support", "on_plan"};

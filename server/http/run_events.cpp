@@ -9,21 +9,8 @@ namespace hexplan::http {
 
 namespace {
 
-void put(std::string& s, double v) {
-  if (!std::isfinite(v)) {
-    s += "null";
-    return;
-  }
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
-}
-
-void put(std::string& s, std::uint64_t v) {
-  char buf[24];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  s.append(buf, r.ptr);
-}
+void put(std::string& s, double v) { append_number(s, v); }
+void put(std::string& s, std::uint64_t v) { append_number(s, v); }
 
 json ids(const std::vector<std::uint32_t>& v) {
   json a = json::array();
@@ -34,6 +21,22 @@ json ids(const std::vector<std::uint32_t>& v) {
 json node_or_null(std::uint32_t n) { return n == kNoNode ? json(nullptr) : json(n); }
 
 }  // namespace
+
+void append_number(std::string& s, double v) {
+  if (!std::isfinite(v)) {
+    s += "null";
+    return;
+  }
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
+
+void append_number(std::string& s, std::uint64_t v) {
+  char buf[24];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  s.append(buf, r.ptr);
+}
 
 std::string json_members(const json& object) {
   std::string s = object.dump(-1, ' ', false, json::error_handler_t::replace);

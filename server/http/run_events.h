@@ -18,6 +18,8 @@ namespace hexplan::http {
 using io::json;
 
 // JSON helpers shared with snapshots (same bytes for the same node).
+void append_number(std::string& s, double v);         // shortest round-trip; null when not finite
+void append_number(std::string& s, std::uint64_t v);
 std::string json_members(const json& object);  // {"a":1} -> "\"a\":1"
 std::string node_members(std::uint32_t id, std::uint32_t parent, std::uint32_t depth, LegMask support, double step,
                          double advance, double x, double y, std::uint32_t visits, double value);

@@ -70,26 +70,6 @@ private:
   std::atomic<int> closed_{0};
 };
 
-pid_t start_serve(const std::filesystem::path& maps, int& port) {
-  int out[2];
-  if (::pipe(out) != 0) return -1;
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(out[1], 1);
-    ::close(out[0]);
-    ::execl(HEXPLAN_BINARY, HEXPLAN_BINARY, "serve", "--port", "0", "--maps-dir", maps.c_str(), nullptr);
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  std::string line;
-  char c;
-  while (line.find('\n') == std::string::npos && ::read(out[0], &c, 1) == 1) line += c;
-  ::close(out[0]);
-  const auto at = line.find("http://127.0.0.1:");
-  port = at == std::string::npos ? 0 : std::stoi(line.substr(at + 17));
-  return pid;
-}
-
 }  // namespace
 
 // Item 3: 48 connections (as many as the server's worker threads) trickle a request head

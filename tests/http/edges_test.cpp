@@ -39,6 +39,20 @@ json points_map(int n, const std::string& description) {
   return m;
 }
 
+// A server process on the maps folder `maps`, for the length of `body(port)`.
+void serve_on(const fs::path& maps, const std::function<void(int)>& body) {
+  http::ServerConfig cfg;
+  cfg.port = 0;
+  cfg.maps_dir = maps;
+  cfg.web_dir = maps;  // no front end needed
+  http::Server server(cfg);
+  const int port = server.bind();
+  std::thread t([&] { server.run(); });
+  body(port);
+  server.stop();
+  t.join();
+}
+
 }  // namespace
 
 // docs/api.md: every object's field names are checked, the map's included. A typo must
@@ -179,19 +193,7 @@ TEST(HttpEdges, SavedMapsCanBeDeleted) {
 TEST(HttpEdges, TheMapListComesFromAnIndexAndSavedMapsAreCompact) {
   const fs::path maps = fs::temp_directory_path() / ("hexplan-index-" + std::to_string(::getpid()));
   fs::remove_all(maps);
-  // A server process on `maps`, for the length of `body`.
-  const auto serve = [&](const std::function<void(int)>& body) {
-    http::ServerConfig cfg;
-    cfg.port = 0;
-    cfg.maps_dir = maps;
-    cfg.web_dir = maps;  // no front end needed
-    http::Server server(cfg);
-    const int port = server.bind();
-    std::thread t([&] { server.run(); });
-    body(port);
-    server.stop();
-    t.join();
-  };
+  const auto serve = [&](const std::function<void(int)>& body) { serve_on(maps, body); };
   const auto description = [](int port) {
     for (const json& m : get(port, "/api/maps").json_body)
       if (m["name"] == "big") return m["description"].get<std::string>();
@@ -243,18 +245,7 @@ namespace hexplan::test {
 TEST(HttpEdges, EndedRunsSurviveARestart) {
   const fs::path maps = fs::temp_directory_path() / ("hexplan-runs-" + std::to_string(::getpid()));
   fs::remove_all(maps);
-  const auto serve = [&](const std::function<void(int)>& body) {
-    http::ServerConfig cfg;
-    cfg.port = 0;
-    cfg.maps_dir = maps;
-    cfg.web_dir = maps;
-    http::Server server(cfg);
-    const int port = server.bind();
-    std::thread t([&] { server.run(); });
-    body(port);
-    server.stop();
-    t.join();
-  };
+  const auto serve = [&](const std::function<void(int)>& body) { serve_on(maps, body); };
   std::string id;
   json before;
   serve([&](int port) {

@@ -216,6 +216,27 @@ std::vector<Reply> pipelined(int port, const std::string& bytes, std::size_t cou
   return out;
 }
 
+pid_t start_serve(const std::filesystem::path& maps, int& port) {
+  port = 0;
+  int out[2];
+  if (::pipe(out) != 0) return -1;
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(out[1], 1);
+    ::close(out[0]);
+    ::execl(HEXPLAN_BINARY, HEXPLAN_BINARY, "serve", "--port", "0", "--maps-dir", maps.c_str(), nullptr);
+    ::_exit(127);
+  }
+  ::close(out[1]);
+  std::string line;
+  char c;
+  while (line.find('\n') == std::string::npos && ::read(out[0], &c, 1) == 1) line += c;
+  ::close(out[0]);
+  const auto at = line.find("http://127.0.0.1:");
+  if (at != std::string::npos) port = std::stoi(line.substr(at + 17));
+  return pid;
+}
+
 int connect_raw(int port) { return connect_to(port); }
 bool send_raw(int fd, const std::string& bytes) { return send_all(fd, bytes); }
 

@@ -82,6 +82,10 @@ std::vector<Reply> pipelined(int port, const std::string& bytes, std::size_t cou
 int connect_raw(int port);
 bool send_raw(int fd, const std::string& bytes);
 
+// Starts the real `hexplan serve --port 0 --maps-dir maps` (HEXPLAN_BINARY) and reads the
+// port it prints; returns its pid (port 0 when it printed no URL).
+pid_t start_serve(const std::filesystem::path& maps, int& port);
+
 // Polls `pred` every 10 ms until it holds or `timeout` passes.
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 

@@ -313,23 +313,10 @@ class HttpServeSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(HttpServeSignal, StopsWithStreamsOpen) {
   const std::filesystem::path maps = std::filesystem::temp_directory_path() / ("hexplan-serve-" + std::to_string(::getpid()));
-  int out[2];
-  ASSERT_EQ(::pipe(out), 0);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::dup2(out[1], 1);
-    ::close(out[0]);
-    ::execl(HEXPLAN_BINARY, HEXPLAN_BINARY, "serve", "--port", "0", "--maps-dir", maps.c_str(), nullptr);
-    ::_exit(127);
-  }
-  ::close(out[1]);
-  std::string line;
-  char c;
-  while (line.find('\n') == std::string::npos && ::read(out[0], &c, 1) == 1) line += c;
-  ::close(out[0]);
-  const auto at = line.find("http://127.0.0.1:");
-  ASSERT_NE(at, std::string::npos) << "serve printed: " << line;
-  const int port = std::stoi(line.substr(at + 17));
+  int port = 0;
+  const pid_t pid = start_serve(maps, port);
+  ASSERT_GT(pid, 0);
+  ASSERT_GT(port, 0) << "serve printed no URL";
   const std::string id = create_run(port, long_run());
   std::vector<std::unique_ptr<SseReader>> streams;
   for (int i = 0; i < 5; ++i) streams.push_back(std::make_unique<SseReader>(port, "/api/runs/" + id + "/events"));
