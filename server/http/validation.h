@@ -17,8 +17,9 @@ namespace hexplan::http {
 //  - POST/PUT without Content-Length: 411; Content-Length above the limit: 413; a body on
 //    any other method: 400; several or malformed Content-Length headers: 400;
 //  - a non-empty body that is not application/json: 415;
-//  - a Range header with several ranges, on a non-GET request, or on /api/: 416;
-//  - when `check_host`, a Host that is not a loopback name: 403 (DNS-rebinding guard).
+//  - a Range header on a non-GET request, or on /api/: 416 (static files judge their own);
+//  - when `check_host`, a Host that is not a loopback name: 403 (DNS-rebinding guard);
+//  - on /api/, an Origin that is not this server (http:// + Host): 403 forbidden_origin.
 httplib::Server::HandlerResponse guard_request(const httplib::Request& req, httplib::Response& res,
                                                const Limits& limits, bool check_host);
 
