@@ -9,7 +9,8 @@ RUN_PACKAGES=(cmake g++ make pkg-config libeigen3-dev nlohmann-json3-dev libcpp-
               libosmesa6-dev libpng-dev libstb-dev fonts-dejavu-core)
 # Debian packages that only the tests need (./test installs these as well). Add a test
 # tool's package here, one word each.
-TEST_PACKAGES=(libgtest-dev chromium)
+TEST_PACKAGES=(libgtest-dev chromium
+               clang libclang-rt-14-dev)  # clang: the libFuzzer targets of tests/fuzz (scripts/fuzz)
 # Commands the tests need, as COMMAND:PACKAGE. The package is installed only when the
 # command is missing: a Node.js from elsewhere brings its own npm, which Debian's npm
 # package would conflict with. Debian 12's nodejs (18.x) is enough (tests/e2e/package.json).

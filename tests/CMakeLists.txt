@@ -7,6 +7,7 @@ add_executable(planner_tests
   planner/search_test.cpp
   planner/methods_test.cpp
   planner/faults_test.cpp
+  planner/terrain_test.cpp
 )
 target_link_libraries(planner_tests PRIVATE hexplan_io GTest::gtest_main hexplan_warnings)
 target_compile_definitions(planner_tests PRIVATE HEXPLAN_SOURCE_ROOT="${HEXPLAN_SOURCE_ROOT}")
@@ -24,3 +25,8 @@ add_subdirectory(render)
 add_subdirectory(http)
 add_subdirectory(bench_bookkeeping)
 add_subdirectory(install)
+
+# Short libFuzzer runs of tests/fuzz (3 s per target from the committed seed corpus):
+# scripts/fuzz builds build-fuzz/ with clang (ASan + libFuzzer) and fails on any finding.
+add_test(NAME fuzz_smoke COMMAND ${HEXPLAN_SOURCE_ROOT}/scripts/fuzz --seconds 3)
+set_tests_properties(fuzz_smoke PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)

@@ -28,6 +28,12 @@ int int_param(const httplib::Request& req, const char* name, int fallback, int l
   return n;
 }
 
+// A run known only from disk (not held by this process): its saved summary with plan.
+std::optional<json> saved_run(Context& ctx, const std::string& id) {
+  if (ctx.runs.has(id)) return std::nullopt;
+  return ctx.runs.saved(id);
+}
+
 // Pause and resume take no fields: an empty body or {}.
 void expect_no_fields(const httplib::Request& req, const Limits& limits) {
   const json body = parse_body(req, limits, true);
@@ -52,51 +58,126 @@ void add_run_routes(Context& ctx) {
   }));
   http.Get(R"(/api/runs/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     const bool tree = flag(req, "tree");
-    const auto run = ctx.runs.get(req.matches[1]);
+    const std::string id = req.matches[1];
+    if (auto saved = saved_run(ctx, id)) {
+      if (tree) (*saved)["tree"] = nullptr;  // the tree is not kept on disk
+      return send_json(res, 200, *saved);
+    }
+    const auto run = ctx.runs.get(id);
     run->touch();
-    send_json(res, 200, run->summary(true, tree));
+    if (!tree) return send_json(res, 200, run->summary(true, false));
+    // The tree is streamed from a copy of its records, counted against the read budget.
+    auto ticket = ctx.reads.try_acquire(tree_read_bytes(run->tree_size()));
+    if (!ticket) throw busy_error(res, "the tree of run " + id, ctx.limits);
+    const auto nodes = run->tree_copy();
+    if (nodes) ticket->grow_to(tree_read_bytes(nodes->size()));
+    std::string head = dump_json(run->summary(true, false));
+    head.pop_back();  // the closing brace: "tree" follows
+    head += ",\"tree\":";
+    if (!nodes) return res.set_content(head + "null}", "application/json");
+    res.status = 200;
+    res.set_header("Cache-Control", "no-store");
+    auto writer = std::make_shared<TreeColumnsWriter>(nodes);
+    auto stage = std::make_shared<int>(0);  // 0: head, 1: columns, 2: done
+    // The budget is given back as the last byte goes out (before the client can see the
+    // end), not when httplib drops the provider.
+    auto held = std::make_shared<std::shared_ptr<ReadBudget::Ticket>>(std::move(ticket));
+    res.set_chunked_content_provider("application/json", [&ctx, id, held, writer, stage, head](size_t, httplib::DataSink& sink) {
+      if (*stage == 0) {
+        *stage = 1;
+        if (ctx.limits.test_hook) ctx.limits.test_hook(id, "tree_read");  // the ticket is held
+        return sink.write(head.data(), head.size());
+      }
+      std::string piece;
+      if (*stage == 1 && writer->next(piece)) return sink.write(piece.data(), piece.size());
+      if (*stage == 1) {
+        *stage = 2;
+        held->reset();
+        if (!sink.write("}", 1)) return false;
+      }
+      sink.done();
+      return true;
+    });
   }));
   http.Delete(R"(/api/runs/([^/]+))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (auto saved = saved_run(ctx, req.matches[1]))  // ended: cancel changes nothing
+      return send_json(res, 200, {{"id", (*saved)["id"]}, {"status", (*saved)["status"]}});
     const auto run = ctx.runs.get(req.matches[1]);
     run->cancel();
-    // 202 when an unusually long iteration is still going: the run ends at its end.
-    const bool ended = run->ended();
-    send_json(res, ended ? 200 : 202, {{"id", run->id()}, {"status", run_status_name(run->status())}});
+    // 202 when an unusually long iteration is still going: the run ends cancelled at its end.
+    const RunStatus status = run->status();
+    const bool ended = status != RunStatus::Running && status != RunStatus::Paused;
+    json body = {{"id", run->id()}, {"status", run_status_name(status)}};
+    if (!ended) body["cancel_pending"] = true;
+    send_json(res, ended ? 200 : 202, body);
   }));
   http.Post(R"(/api/runs/([^/]+)/step)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (auto saved = saved_run(ctx, req.matches[1]))
+      throw conflict("run " + req.matches[1].str() + " has ended (" + saved->value("status", "") + ")");
     const auto run = ctx.runs.get(req.matches[1]);
     const int n = parse_step_iterations(parse_body(req, ctx.limits, true), ctx.limits);
     send_json(res, 200, run->step(n));
   }));
   http.Post(R"(/api/runs/([^/]+)/pause)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (auto saved = saved_run(ctx, req.matches[1]))
+      throw conflict("run " + req.matches[1].str() + " has ended (" + saved->value("status", "") + ")");
     const auto run = ctx.runs.get(req.matches[1]);
     expect_no_fields(req, ctx.limits);
-    run->pause();
-    send_json(res, 200, run->summary());
+    // 202 when the iteration in progress outlasts the wait: the run pauses at its end.
+    const bool paused = run->pause();
+    json body = run->summary();
+    if (!paused) body["pause_pending"] = true;
+    send_json(res, paused ? 200 : 202, body);
   }));
   http.Post(R"(/api/runs/([^/]+)/resume)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
+    if (auto saved = saved_run(ctx, req.matches[1]))
+      throw conflict("run " + req.matches[1].str() + " has ended (" + saved->value("status", "") + ")");
     const auto run = ctx.runs.get(req.matches[1]);
     expect_no_fields(req, ctx.limits);
     run->resume();
     send_json(res, 200, run->summary());
   }));
   http.Get(R"(/api/runs/([^/]+)/events)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
-    serve_events(req, res, ctx.runs.get(req.matches[1]), ctx.streams, ctx.http, ctx.limits);
+    serve_events(req, res, ctx.runs.get(req.matches[1]), ctx.streams, ctx.reads, ctx.http, ctx.limits);
   }));
 
   http.Get(R"(/api/runs/([^/]+)/image\.png)", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
-    const auto run = ctx.runs.get(req.matches[1]);
+    const std::string id = req.matches[1];
+    const auto saved = saved_run(ctx, id);
+    const auto run = saved ? nullptr : ctx.runs.get(id);
     const render::View view = render::parse_view(req.has_param("view") ? req.get_param_value("view") : "top");
     const auto size = render::default_size(view);
     const int w = int_param(req, "w", size.first, render::kMinImageSide, render::kMaxImageSide);
     const int h = int_param(req, "h", size.second, render::kMinImageSide, render::kMaxImageSide);
+    // A bounded renderer: at most max_renders pictures at once (one GL context serves
+    // them in turn); the next is refused at once rather than holding a worker thread.
+    struct RenderSlot {
+      std::atomic<int>& n;
+      ~RenderSlot() { --n; }
+    };
+    if (++ctx.renders > ctx.limits.max_renders) {
+      --ctx.renders;
+      res.set_header("Retry-After", "2");
+      throw ApiError(503, "busy", "the renderer is already drawing " + std::to_string(ctx.limits.max_renders) +
+                                      " pictures; retry shortly");
+    }
+    const RenderSlot slot{ctx.renders};
+    auto ticket = ctx.reads.try_acquire(tree_read_bytes(saved ? 0 : run->tree_size()) +
+                                        static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 16);
+    if (!ticket) throw busy_error(res, "a picture of run " + id, ctx.limits);
+    if (ctx.limits.test_hook) ctx.limits.test_hook(id, "render");  // the render slot is held
     Plan plan;
     std::vector<TreeNodeRecord> tree;
-    if (!run->final_plan(plan, &tree)) throw conflict("run " + run->id() + " has no finished plan yet");
+    if (saved) {
+      if (!(*saved)["plan"].is_object()) throw conflict("run " + id + " has no plan (it failed)");
+      plan = io::plan_from_json((*saved)["plan"]);  // the tree is not kept on disk
+    } else if (!run->final_plan(plan, &tree)) {
+      throw conflict("run " + id + " has no finished plan yet");
+    }
     const int last = static_cast<int>(plan.states.size()) - 1;
     const int step = req.has_param("step") ? int_param(req, "step", last, 0, last) : -1;
     if (view == render::View::Tree && tree.empty())
-      throw conflict("run " + run->id() + " holds no search tree (a gait, or the tree was released)");
+      throw conflict("run " + id + " holds no search tree (a gait, or the tree was released)");
     const std::string png = render::loaded::plan_png(plan, tree.empty() ? nullptr : &tree, view, step, w, h);
     res.status = 200;
     res.set_header("Cache-Control", "no-store");

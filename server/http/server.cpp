@@ -22,7 +22,7 @@ const std::vector<RouteMethods>& api_routes() {
       {std::regex("/api/params"), "GET"},
       {std::regex("/api/maps"), "GET"},
       {std::regex("/api/maps/random"), "GET, PUT, POST"},
-      {std::regex("/api/maps/[^/]+"), "GET, PUT"},
+      {std::regex("/api/maps/[^/]+"), "GET, PUT, DELETE"},
       {std::regex("/api/runs"), "GET, POST"},
       {std::regex("/api/runs/[^/]+"), "GET, DELETE"},
       {std::regex("/api/runs/[^/]+/(step|pause|resume)"), "POST"},
@@ -46,15 +46,20 @@ void answer_no_route(const httplib::Request& req, httplib::Response& res) {
 Server::Server(ServerConfig config)
     : config_(std::move(config)),
       maps_(config_.maps_dir, config_.limits),
-      runs_(config_.limits),
+      saved_runs_(config_.maps_dir / ".runs", config_.limits),
+      runs_(config_.limits, &saved_runs_),
       streams_(config_.limits.max_streams),
-      ctx_{config_, config_.limits, http_, maps_, runs_, streams_} {
+      reads_(config_.limits.big_read_bytes),
+      ctx_{config_, config_.limits, http_, maps_, runs_, streams_, reads_, renders_} {
   if (config_.web_dir.empty()) config_.web_dir = io::data_root() / "web";
   const Limits& lim = config_.limits;
   const int threads = lim.max_threads;
   http_.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   http_.set_payload_max_length(lim.max_body_bytes);
   http_.set_request_byte_limit(lim.max_body_bytes + lim.max_head_bytes);
+  http_.set_request_deadline(lim.request_deadline);
+  http_.set_linger(lim.linger_bytes, lim.linger_time);
+  http_.set_socket_options(exclusive_socket_options);
   http_.set_read_timeout(2, 0);
   http_.set_write_timeout(2, 0);
   http_.set_keep_alive_timeout(2);
@@ -113,6 +118,7 @@ int Server::bind() {
   if (port_ <= 0)
     throw std::runtime_error("cannot listen on " + config_.host + ":" + std::to_string(config_.port) +
                              " (in use, or not an address of this machine)");
+  http_.widen_backlog(config_.limits.listen_backlog);
   return port_;
 }
 

@@ -72,6 +72,20 @@ struct RawReply {
 };
 RawReply raw_request(int port, const std::string& bytes, std::chrono::milliseconds wait = 1500ms);
 
+// Sends `bytes` (several requests, pipelined) on one connection and reads `count` whole
+// responses (each framed by its Content-Length), or fewer when `timeout` passes or the
+// server closes.
+std::vector<Reply> pipelined(int port, const std::string& bytes, std::size_t count, std::chrono::milliseconds timeout);
+
+// A plain loopback TCP connection to the server (-1 on failure), and a blocking send of
+// all bytes (false once the peer has closed or reset).
+int connect_raw(int port);
+bool send_raw(int fd, const std::string& bytes);
+
+// Starts the real `hexplan serve --port 0 --maps-dir maps` (HEXPLAN_BINARY) and reads the
+// port it prints; returns its pid (port 0 when it printed no URL).
+pid_t start_serve(const std::filesystem::path& maps, int& port);
+
 // Polls `pred` every 10 ms until it holds or `timeout` passes.
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 
