@@ -131,10 +131,9 @@ void Run::end_locked() {
   const json result = io::result_to_json(final_plan_.result);
   const RunStatus status = final_plan_.result.status == PlanStatus::Cancelled ? RunStatus::Cancelled : RunStatus::Finished;
   publish_progress_locked();
-  const std::uint64_t seq = events_.finished(run_status_name(status), result);
-  log_.close(seq);
-  log_.shrink(limits_.finished_log_events, limits_.finished_log_bytes);
   {
+    // The summary holds the final status and plan before any stream sees `finished`, so
+    // a client that asks for the plan on that event always gets it.
     std::lock_guard<std::mutex> sl(state_mu_);
     status_ = status;
     result_ = result;
@@ -142,6 +141,9 @@ void Run::end_locked() {
     ended_at_ = Clock::now();
     retained_ = run_->progress().tree_size;
   }
+  const std::uint64_t seq = events_.finished(run_status_name(status), result);
+  log_.close(seq);
+  log_.shrink(limits_.finished_log_events, limits_.finished_log_bytes);
   state_cv_.notify_all();
   if (on_end_) on_end_(summary(true, false));
 }
@@ -165,10 +167,6 @@ void Run::fail_locked(const char* what) {
     if (run_) result = io::result_to_json(run_->plan().result);
   } catch (...) {
   }
-  if (!log_.closed()) {
-    events_.error("internal", "the planner failed on this run (see the server log)");
-    log_.close(events_.finished("error", result));
-  }
   {
     std::lock_guard<std::mutex> sl(state_mu_);
     if (status_ == RunStatus::Running || status_ == RunStatus::Paused) {
@@ -176,6 +174,10 @@ void Run::fail_locked(const char* what) {
       result_ = result;
       ended_at_ = Clock::now();
     }
+  }
+  if (!log_.closed()) {  // after the status, as in end_locked
+    events_.error("internal", "the planner failed on this run (see the server log)");
+    log_.close(events_.finished("error", result));
   }
   state_cv_.notify_all();
 }

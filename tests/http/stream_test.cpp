@@ -214,6 +214,23 @@ TEST(HttpStream, RunModeStreamRebuildsTheFinalTree) {
   EXPECT_TRUE(late.ended());
 }
 
+// The summary holds the final plan before any stream sees `finished`: a client that asks
+// for the plan on that event gets it at once (the browser loads the plan then). Twenty runs,
+// each asked the moment its `finished` arrives, since the window was between two statements.
+TEST(HttpStream, ThePlanIsInTheSummaryWhenFinishedIsStreamed) {
+  TestServer server;
+  for (int seed = 1; seed <= 20; ++seed) {
+    const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "tripod"}, {"seed", seed}});
+    SseReader stream(server.port(), "/api/runs/" + id + "/events");
+    ASSERT_EQ(stream.status(), 200);
+    const std::vector<json> events = stream.events_until([](const json& e) { return is_type(e, "finished"); }, 30s);
+    const json run = get(server.port(), "/api/runs/" + id).json_body;
+    EXPECT_EQ(run["status"], "finished") << "seed " << seed;
+    EXPECT_TRUE(run.contains("plan") && run["plan"].is_object()) << "seed " << seed;
+    EXPECT_EQ(run["result"], events.back()["result"]) << "seed " << seed;
+  }
+}
+
 TEST(HttpStream, LateConnectAndLastEventIdReconnectHaveNoGapNoDuplicate) {
   TestServer server;
   const std::string id = create_run(server.port(), long_run());

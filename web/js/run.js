@@ -402,9 +402,10 @@ export class RunController {
     this.rolloutGroup = [];
   }
 
-  // After the stream's `finished`, the summary may still say running for a moment (the
-  // server logs the event before it stores the plan): ask again, at most 40 times 100 ms
-  // apart, before taking the summary as it is.
+  // The server stores the final plan before it logs `finished`, so after that event the
+  // summary has it. After a cancel without that event (cancel()'s fallback) the summary may
+  // still say running while the iteration in progress ends: ask again, at most 40 times
+  // 100 ms apart, before taking the summary as it is.
   async fetchPlan(tries = 40) {
     if (!this.run) return;
     const id = this.run.id;
