@@ -28,13 +28,17 @@ json Run::node(std::uint32_t n) const {
     if (r.parent == n) children.push_back(r.id);
   const StateRecord s = run_->record(*state);
   json j = io::state_to_json(s);
-  // why each leg is up: broken for the whole run, or no foothold within its reach
-  json why = json::array();
+  // Which legs are broken in this state (a fault strikes at its step; under the extended
+  // preset a broken leg may still stand and carry load, docs/model.md §7.3), and why each
+  // leg that is up is up: broken, or no foothold within its reach.
+  json broken = json::array(), why = json::array();
   for (int i = 0; i < kLegs; ++i) {
+    broken.push_back(has_leg(state->broken, i));
     if (has_leg(s.contact, i)) why.push_back(nullptr);
-    else if (has_leg(broken_, i)) why.push_back("broken");
+    else if (has_leg(state->broken, i)) why.push_back("broken");
     else why.push_back("no foothold");
   }
+  j["broken"] = broken;
   j["fault_reason"] = why;
   j["id"] = n;
   j["parent"] = rec.parent == kNoNode ? json(nullptr) : json(rec.parent);

@@ -316,7 +316,7 @@ TEST(HttpBigReads, TheStreamedTreeIsTheColumnFormat) {
   rq.map = io::map_from_json(small_map(), "map");
   rq.robot = io::load_robot("elspider");
   rq.method = Method::SlidingMcts;
-  rq.params = io::params_from_json(params);
+  rq.params = io::params_from_json(params, preset_params(kDefaultPreset));  // the server's default preset
   rq.params.time_limit_s = 300;
   rq.seed = 5;
   PlanRun local(rq);

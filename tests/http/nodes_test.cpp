@@ -6,10 +6,18 @@
 
 namespace hexplan::test {
 
-TEST(HttpNodes, RootAndFirstChildOfASteppedSlidingMcts) {
+// L5 broken at the start. Under the paper preset it is up from the start; under the
+// extended one (the default) it was broken while standing on all six and still stands at the
+// root (docs/model.md §7.3). Either way the first transition lifts it: on flat ground every
+// leg has footholds and lifting L5 alone leaves five legs around the COG.
+class HttpNodeState : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(HttpNodeState, RootAndFirstChildOfASteppedSlidingMcts) {
+  const bool paper = std::string(GetParam()) == "paper";
   TestServer server;
   const std::string id = create_run(server.port(), {{"map", "flat"}, {"method", "sliding-mcts"}, {"seed", 1},
-                                                    {"mode", "step"}, {"broken_legs", {5}}});
+                                                    {"mode", "step"}, {"broken_legs", {5}},
+                                                    {"params", {{"preset", GetParam()}}}});
   Reply r = get(server.port(), "/api/runs/" + id + "/nodes/0");
   ASSERT_EQ(r.status, 200) << r.body;
   json n = r.json_body;
@@ -24,12 +32,15 @@ TEST(HttpNodes, RootAndFirstChildOfASteppedSlidingMcts) {
   EXPECT_DOUBLE_EQ(n["body"][1].get<double>(), 0.0);
   ASSERT_EQ(n["feet"].size(), 6u);
   ASSERT_EQ(n["contact"].size(), 6u);
-  // L5 (index 4) is broken: up, faulty, and says why; flat has footholds for the others
+  // L5 (index 4) is broken; under the paper preset it is up, faulty, and says why; under
+  // the extended one it stands. flat has footholds for the others.
   for (int i = 0; i < 6; ++i) {
     SCOPED_TRACE(i);
-    EXPECT_EQ(n["contact"][i], i != 4);
-    EXPECT_EQ(n["fault"][i], i == 4);
-    if (i == 4) EXPECT_EQ(n["fault_reason"][i], "broken");
+    EXPECT_EQ(n["broken"][i], i == 4);
+    const bool up = paper && i == 4;
+    EXPECT_EQ(n["contact"][i], !up);
+    EXPECT_EQ(n["fault"][i], up);
+    if (up) EXPECT_EQ(n["fault_reason"][i], "broken");
     else EXPECT_TRUE(n["fault_reason"][i].is_null());
   }
   // one iteration: one new child of the root, node 1
@@ -47,8 +58,13 @@ TEST(HttpNodes, RootAndFirstChildOfASteppedSlidingMcts) {
   // its support state never puts the broken leg on the ground
   EXPECT_EQ(r.json_body["support_state"].get<std::string>()[4], '0');
   EXPECT_EQ(r.json_body["contact"][4], false);
+  EXPECT_EQ(r.json_body["broken"][4], true);
+  EXPECT_EQ(r.json_body["fault_reason"][4], "broken");
   del(server.port(), "/api/runs/" + id);
 }
+
+INSTANTIATE_TEST_SUITE_P(Presets, HttpNodeState, ::testing::Values("paper", "extended"),
+                         [](const ::testing::TestParamInfo<const char*>& p) { return std::string(p.param); });
 
 TEST(HttpNodes, BadNodesAndGaitsAreClearErrors) {
   TestServer server;

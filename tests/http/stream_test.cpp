@@ -215,14 +215,20 @@ TEST(HttpStream, RunModeStreamRebuildsTheFinalTree) {
 }
 
 // The summary holds the final plan before any stream sees `finished`: a client that asks
-// for the plan on that event gets it at once (the browser loads the plan then). Twenty runs,
-// each asked the moment its `finished` arrives, since the window was between two statements.
+// for the plan on that event gets it at once (the browser loads the plan then). Twenty
+// step-mode runs (so the stream is open before the end), each summary asked for the moment
+// its `finished` arrives: the window was between two statements, so this is a stress loop.
 TEST(HttpStream, ThePlanIsInTheSummaryWhenFinishedIsStreamed) {
   TestServer server;
   for (int seed = 1; seed <= 20; ++seed) {
-    const std::string id = create_run(server.port(), {{"map", small_map()}, {"method", "tripod"}, {"seed", seed}});
+    const std::string id =
+        create_run(server.port(), {{"map", small_map()}, {"method", "tripod"}, {"seed", seed}, {"mode", "step"}});
     SseReader stream(server.port(), "/api/runs/" + id + "/events");
     ASSERT_EQ(stream.status(), 200);
+    ASSERT_TRUE(is_type(stream.events_until([](const json&) { return true; }).at(0), "snapshot"));
+    // The small map's goal is 1.2 m ahead: the tripod gets there in a few transitions, far
+    // fewer than 100 iterations (one transition each).
+    ASSERT_EQ(post(server.port(), "/api/runs/" + id + "/step", {{"iterations", 100}}).status, 200);
     const std::vector<json> events = stream.events_until([](const json& e) { return is_type(e, "finished"); }, 30s);
     const json run = get(server.port(), "/api/runs/" + id).json_body;
     EXPECT_EQ(run["status"], "finished") << "seed " << seed;

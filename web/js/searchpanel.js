@@ -183,7 +183,7 @@ export function installSearchPanel(ctx) {
     const legs = s.contact.map((c, i) => {
       const sup = s.support ? (s.support[i] ? 'support' : 'swing') : 'start';
       const where = `(${fmt(s.feet[i][0], 2)}, ${fmt(s.feet[i][1], 2)})`;
-      return `  L${i + 1} ${c ? 'down' : 'up  '} ${s.support ? sup.padEnd(7) : '       '} ${where}${s.fault[i] ? `  fault: ${s.fault_reason[i]}` : ''}`;
+      return `  L${i + 1} ${c ? 'down' : 'up  '} ${s.support ? sup.padEnd(7) : '       '} ${where}${s.fault[i] ? `  fault: ${s.fault_reason[i]}` : s.broken && s.broken[i] ? '  broken, still carrying load' : ''}`;
     }).join('\n');
     return `node ${s.id}   parent ${s.parent ?? '—'}   depth ${s.depth}   children ${s.children.length}${s.children.length ? ` (${s.children.slice(0, 8).join(', ')}${s.children.length > 8 ? ', …' : ''})` : ''}\n` +
       `visits ${s.visits}   value ${fmt(s.value, 4)}\n` +
