@@ -8,6 +8,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <sys/wait.h>
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <thread>
+#include <unistd.h>
 
 namespace {
 
@@ -134,9 +142,47 @@ TEST(Cli, ParamsAndMethodsListTheRegistry) {
 }
 
 TEST(Cli, OutputToADeviceLeavesTheDeviceInPlace) {
-  // Writing a plan to /dev/null must not replace the device by a file (atomic renames
-  // apply to regular files only).
-  ASSERT_EQ(run("plan --map flat --method tripod --out /dev/null").code, 0);
-  EXPECT_FALSE(std::filesystem::is_regular_file("/dev/null"));
-  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+  // Writing a plan to a device or pipe must write through it, never replace it by a file
+  // (atomic renames apply to regular files only). The device is a FIFO this test makes in
+  // its own temporary folder, so a regression replaces only that FIFO, never a system
+  // device such as /dev/null.
+  const std::filesystem::path dir = tmp("fifo-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string fifo = (dir / "plan.pipe").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+  // O_RDWR opens a FIFO without waiting for a writer (Linux), so the program's open for
+  // writing cannot block either; a reader thread drains it so a plan larger than the pipe
+  // buffer cannot block the writer. Every wait is bounded: poll times out after 100 ms and
+  // the thread stops once the command has returned.
+  const int fd = ::open(fifo.c_str(), O_RDWR | O_NONBLOCK);
+  ASSERT_GE(fd, 0) << std::strerror(errno);
+  std::atomic<bool> done{false};
+  std::string received;
+  std::thread reader([&] {
+    std::array<char, 4096> buf;
+    while (true) {
+      pollfd p{fd, POLLIN, 0};
+      const bool last = done.load();
+      if (::poll(&p, 1, 100) > 0) {
+        const ssize_t n = ::read(fd, buf.data(), buf.size());
+        if (n > 0) {
+          received.append(buf.data(), static_cast<std::size_t>(n));
+          continue;
+        }
+      }
+      if (last) break;  // the command had returned before this empty poll: all is read
+    }
+  });
+  const Result r = run("plan --map flat --method tripod --out " + fifo);
+  done = true;
+  reader.join();
+  ::close(fd);
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::is_fifo(fifo));
+  EXPECT_FALSE(std::filesystem::is_regular_file(fifo));
+  // The plan went through the pipe: it parses and names the map it was planned on.
+  const auto j = hexplan::io::parse_json(received);
+  EXPECT_EQ(j["map"]["name"], "flat");
+  std::filesystem::remove_all(dir);
 }
