@@ -24,8 +24,6 @@ public:
   Vec2 position(const State& x) const { return x.body; }
   int action_code(const State& x) const { return x.support; }
 
-  const TransitionModel& model() const { return model_; }
-
 private:
   const TransitionModel& model_;
   RolloutPolicy policy_;

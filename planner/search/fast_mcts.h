@@ -26,7 +26,6 @@ public:
   }
 
   std::uint32_t master_end() const { return master_end_; }
-  std::uint32_t expand_node() const { return expand_; }
 
   void iterate() override {
     if (this->finished()) return;

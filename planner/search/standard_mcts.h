@@ -21,8 +21,6 @@ public:
     if (domain.at_goal(start)) this->finish(SearchStatus::Goal, "the start is at the goal");
   }
 
-  int search_iterations() const { return search_iterations_; }
-
   void iterate() override {
     if (this->finished()) return;
     auto& tree = this->tree_;
