@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <set>
 
 using namespace hexplan;
@@ -30,6 +31,14 @@ const SupportOption* find_option(const std::vector<SupportOption>& opts, LegMask
   for (const auto& o : opts)
     if (o.support == s) return &o;
   return nullptr;
+}
+
+// The feasible support state s at x (loop rule applied), if any.
+std::optional<SupportOption> option_of(const TransitionModel& model, const HexState& x, LegMask s) {
+  std::vector<SupportOption> opts;
+  model.feasible_supports(x, opts);
+  const SupportOption* o = find_option(opts, s);
+  return o ? std::optional<SupportOption>(*o) : std::nullopt;
 }
 
 // Distance from the origin to the line through a and b (a separate, plain computation).
@@ -131,10 +140,8 @@ TEST(Rules, FootholdScoreOrdersTheCandidatesOfASwingLeg) {
   const Terrain terrain(m, pad(robot, m));
   const TransitionModel model(robot, terrain, Params{}, 0);
   const HexState x = model.start_state();
-  std::vector<SupportOption> opts;
-  model.feasible_supports(x, opts);
-  const SupportOption* s = find_option(opts, kAllButL2);
-  ASSERT_NE(s, nullptr);
+  const std::optional<SupportOption> s = option_of(model, x, kAllButL2);
+  ASSERT_TRUE(s);
   std::vector<HexState> out;
   ASSERT_TRUE(model.land(x, *s, 0.0, 8, out));
   ASSERT_EQ(out.size(), 2u);  // P and Q: the only points in L2's sector
@@ -203,10 +210,8 @@ TEST(Rules, AboveSixtyFourCombinationsEachSwingLegKeepsItsTopKByKinematicMargin)
   const Terrain terrain(m, pad(robot, m));
   const TransitionModel model(robot, terrain, Params{}, 0);
   const HexState x = model.start_state();
-  std::vector<SupportOption> opts;
-  model.feasible_supports(x, opts);
-  const SupportOption* s = find_option(opts, kTripodA);
-  ASSERT_NE(s, nullptr);
+  const std::optional<SupportOption> s = option_of(model, x, kTripodA);
+  ASSERT_TRUE(s);
   std::vector<HexState> out;
   ASSERT_TRUE(model.land(x, *s, s->max_step, 1, out));
   ASSERT_EQ(out.size(), 1u);
@@ -260,10 +265,8 @@ TEST(Rules, EnvironmentalFaultLegIsHeldUpAndLandsWhenAFootholdAppears) {
       if (i != 1) {
         ASSERT_NE(x.foot[i], kNoFoothold);
       }
-    std::vector<SupportOption> opts;
-    model.feasible_supports(x, opts);
-    const SupportOption* s = find_option(opts, kAllButL2);
-    ASSERT_NE(s, nullptr);  // pentagon without L2: nearest edge L1-L3 at 0.54 m >= 0.05 m
+    const std::optional<SupportOption> s = option_of(model, x, kAllButL2);
+    ASSERT_TRUE(s);  // pentagon without L2: nearest edge L1-L3 at 0.54 m >= 0.05 m
     std::vector<HexState> out;
     if (!with_point) {
       ASSERT_TRUE(model.land(x, *s, 0.0, 1, out, /*fault_tolerant=*/true));
