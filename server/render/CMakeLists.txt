@@ -42,8 +42,12 @@ set_target_properties(hexplan_render_module PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_compile_definitions(hexplan_render_module PRIVATE HEXPLAN_VERSION="${PROJECT_VERSION}")
 # --exclude-libs: the static libraries' symbols stay private to the module; --no-undefined:
-# a missing symbol fails the link, not the first picture.
-target_link_options(hexplan_render_module PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+# a missing symbol fails the link, not the first picture. Not in sanitizer builds: there the
+# executable that loads the module brings the sanitizer's runtime, which the module calls.
+target_link_options(hexplan_render_module PRIVATE -Wl,--exclude-libs,ALL)
+if(NOT HEXPLAN_FUZZ AND NOT HEXPLAN_SANITIZE)
+  target_link_options(hexplan_render_module PRIVATE -Wl,--no-undefined)
+endif()
 target_link_libraries(hexplan_render_module PRIVATE hexplan_render hexplan_warnings)
 
 add_library(hexplan_renderer STATIC renderer.cpp)
