@@ -108,6 +108,8 @@ public:
   double yaw() const { return yaw_; }
 
   HexState start_state() const;
+  // m, progress of a body position along the start-to-goal direction (HexState::advance).
+  double advance_of(const Vec2& body) const { return (body - start_).dot(start_dir_); }
   double goal_distance() const { return goal_distance_; }
   bool at_goal(const HexState& x) const { return x.advance >= goal_distance_ - 1e-9; }
   // MD: unit vector from the body centre to the goal.

@@ -61,6 +61,28 @@ std::vector<Vec2> start_pad(const Robot& robot, const MapSpec& map) {
   for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, map.start, map.start_yaw));
   return pad;
 }
+// The state a plan's record k stands for: each foot on the ground on the foothold at its
+// position (the record was written from it, so the match is exact up to rounding).
+HexState restore_state(const TransitionModel& model, const StateRecord& r, int k) {
+  HexState x;
+  x.body = r.body;
+  x.step = r.step;
+  x.margin = r.margin;
+  x.advance = model.advance_of(r.body);
+  x.support = r.support.value_or(0);
+  x.index = static_cast<std::uint16_t>(std::min(k, 65535));
+  x.broken = model.faults().at(k);
+  x.replaced = k > 0 && r.step < model.params().progress_eps;
+  for (int i = 0; i < kLegs; ++i) {
+    x.foot[i] = kNoFoothold;
+    if (!has_leg(r.contact, i)) continue;
+    x.foot[i] = model.terrain().find(r.feet[i], 1e-6);
+    if (x.foot[i] == kNoFoothold)
+      throw std::invalid_argument("continue: state " + std::to_string(k) + ": the foot of L" + std::to_string(i + 1) +
+                                  " is on no foothold of the map");
+  }
+  return x;
+}
 constexpr std::array<int, kLegs> kWaveOrder = {2, 1, 0, 3, 4, 5};  // L3 L2 L1 L4 L5 L6
 }  // namespace
 
@@ -72,7 +94,12 @@ struct PlanRun::Impl {
         domain(model, rq.method == Method::FastMctsExpert ? RolloutPolicy::Expert : RolloutPolicy::Random),
         method(rq.method),
         sink(sink_) {
-    const HexState start = model.start_state();
+    std::vector<HexState> earlier;  // a continued plan's states before the start
+    for (std::size_t k = 0; k + 1 < rq.prefix.size(); ++k)
+      earlier.push_back(restore_state(model, rq.prefix[k], static_cast<int>(k)));
+    const HexState start = rq.prefix.empty() ? model.start_state()
+                                             : restore_state(model, rq.prefix.back(), static_cast<int>(earlier.size()));
+    gait_states = earlier;
     std::vector<SupportOption> options;
     model.feasible_supports(start, options, false);
     if (options.empty()) {
@@ -115,6 +142,7 @@ struct PlanRun::Impl {
         }
         if (model.at_goal(start)) stop(PlanStatus::Goal, "the start is at the goal");
     }
+    if (search) search->prepend_committed(earlier);
     sync_search_status();
   }
 

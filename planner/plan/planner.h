@@ -19,6 +19,12 @@ struct PlanRequest {
   std::uint64_t seed = 1;
   LegMask broken = 0;     // legs broken at the start (step 0)
   FaultSchedule faults;   // legs that break later, at their step (docs/model.md §7.3)
+  // Continue an earlier plan ("replan from here", docs/model.md §7.3): its states 0..k,
+  // planned on the same map and robot. The run starts from the last one, as state k with the
+  // legs `schedule()` breaks by step k; the plan holds these k+1 states, then the new ones.
+  // Empty: start at the map's start. PlanRun throws std::invalid_argument when a foot on the
+  // ground is not on a foothold of the map.
+  std::vector<StateRecord> prefix;
   // Both together: the run's fault schedule (a leg in `broken` breaks at step 0).
   FaultSchedule schedule() const {
     FaultSchedule f = faults;

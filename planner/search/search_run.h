@@ -50,6 +50,14 @@ public:
   std::uint64_t nodes_created() const { return nodes_created_; }
   std::uint64_t rollouts() const { return rollouts_; }
   std::uint64_t iterations() const { return iterations_; }
+  // A continued plan (PlanRequest::prefix): the states before the start, first to last, put
+  // in front of the committed plan before the first iteration. The search itself starts
+  // from the start state as always; only the plan's numbering (step_index, the step cap)
+  // counts the earlier states.
+  void prepend_committed(const std::vector<State>& earlier) {
+    committed_.insert(committed_.begin(), earlier.begin(), earlier.end());
+    committed_stall_.insert(committed_stall_.begin(), earlier.size(), 0);
+  }
   // Ends the run now with status budget (node or time cap reached outside the search).
   void stop_with_budget(std::string reason) { finish(SearchStatus::Budget, std::move(reason)); }
 

@@ -42,6 +42,19 @@ void add_run_routes(Context& ctx) {
 
   http.Post("/api/runs", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     RunSpec spec = parse_run_spec(parse_body(req, ctx.limits), ctx.maps, ctx.limits);
+    if (!spec.continue_run.empty()) {  // replan from state k of an ended run
+      std::shared_ptr<Run> old;
+      try {
+        old = ctx.runs.get(spec.continue_run);
+      } catch (const ApiError& e) {
+        throw ApiError(404, "not_found", std::string("continue.run: ") + e.what(), "continue.run");
+      }
+      Plan plan;
+      if (!old->final_plan(plan, nullptr))
+        throw ApiError(409, "conflict", "continue.run: run " + spec.continue_run + " has not ended (cancel it or wait)",
+                       "continue.run");
+      continue_plan(spec, plan, old->summary().value("map", std::string("inline")));
+    }
     const bool step = spec.step_mode;
     const auto run = ctx.runs.create(std::move(spec));
     res.set_header("Location", "/api/runs/" + run->id());

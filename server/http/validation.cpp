@@ -198,11 +198,39 @@ std::uint64_t seed_value(const json& j, const std::string& field) {
 
 RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& limits) {
   expect_object(body, "");
-  only_fields(body, "", {"map", "method", "params", "broken_legs", "faults", "seed", "mode"});
+  only_fields(body, "", {"map", "method", "params", "broken_legs", "faults", "seed", "mode", "continue"});
   RunSpec spec;
   PlanRequest& rq = spec.request;
 
-  auto it = body.find("method");
+  auto it = body.find("continue");
+  if (it != body.end()) {
+    expect_object(*it, "continue");
+    only_fields(*it, "continue", {"run", "step"});
+    const auto run = it->find("run");
+    if (run == it->end() || !run->is_string() || run->get<std::string>().empty())
+      throw invalid_field("continue.run", "is required: the id of an ended run (e.g. \"r1\")");
+    const auto step = it->find("step");
+    if (step == it->end()) throw invalid_field("continue.step", "is required: the plan state to replan from");
+    spec.continue_run = run->get<std::string>();
+    spec.continue_step = static_cast<int>(whole_number(*step, "continue.step", 0, 10000));
+    for (const char* f : {"map", "params", "broken_legs"})
+      if (body.contains(f))
+        throw invalid_field(f, "comes from the continued run (continue.run); leave it out");
+    auto mode = body.find("mode");
+    if (mode != body.end() && mode->is_string() && mode->get<std::string>() == "step")
+      spec.step_mode = true;
+    else if (mode != body.end() && !(mode->is_string() && mode->get<std::string>() == "run"))
+      throw invalid_field("mode", "must be \"run\" or \"step\"");
+    it = body.find("faults");
+    if (it != body.end()) spec.added_faults = io::faults_from_json(*it, "faults");
+    it = body.find("seed");
+    spec.seed_given = it != body.end();
+    if (spec.seed_given) rq.seed = seed_value(*it, "seed");
+  }
+  spec.method_given = body.contains("method");
+
+  it = body.find("method");
+  if (it == body.end() && !spec.continue_run.empty()) return spec;  // the continued run's method
   if (it == body.end()) throw invalid_field("method", "is required (see GET /api/methods)");
   if (!it->is_string()) throw invalid_field("method", "must be a string");
   const auto method = method_from_name(it->get<std::string>());
@@ -212,6 +240,7 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
     throw invalid_field("method", "unknown method \"" + it->get<std::string>() + "\" (one of: " + names + ")");
   }
   rq.method = *method;
+  if (!spec.continue_run.empty()) return spec;
 
   it = body.find("map");
   if (it == body.end()) throw invalid_field("map", "is required (a map name or a hexplan.map/1 object)");
@@ -266,6 +295,46 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
     spec.step_mode = it->get<std::string>() == "step";
   }
   return spec;
+}
+
+void continue_plan(RunSpec& spec, const Plan& old, const std::string& old_map_name) {
+  PlanRequest& rq = spec.request;
+  const int k = spec.continue_step;
+  const int last = static_cast<int>(old.states.size()) - 1;
+  if (k > last)
+    throw invalid_field("continue.step", "is " + std::to_string(k) + " but run " + spec.continue_run + "'s plan has states 0-" +
+                                             std::to_string(last));
+  rq.map = old.map;
+  rq.robot = old.robot;
+  rq.params = old.params;
+  if (!spec.method_given) rq.method = old.method;
+  if (!spec.seed_given) rq.seed = old.seed;
+  rq.prefix.assign(old.states.begin(), old.states.begin() + k + 1);
+  // The faults that struck by step k stay; the old run's later ones are dropped (the user
+  // replans from here with the faults they choose).
+  FaultSchedule f;
+  for (int i = 0; i < kLegs; ++i)
+    if (old.faults.step[i] != FaultSchedule::kNever && old.faults.step[i] <= k) f.step[i] = old.faults.step[i];
+  for (int i = 0; i < kLegs; ++i) {
+    const int s = spec.added_faults.step[i];
+    if (s == FaultSchedule::kNever) continue;
+    const std::string leg = "L" + std::to_string(i + 1);
+    if (s < k)
+      throw invalid_field("faults", leg + " breaks at step " + std::to_string(s) + ", before continue.step " +
+                                        std::to_string(k) + " (the plan up to there is kept as it was)");
+    if (f.step[i] != FaultSchedule::kNever)
+      throw invalid_field("faults", leg + " is already broken at step " + std::to_string(f.step[i]) + " of run " +
+                                        spec.continue_run);
+    f.step[i] = s;
+  }
+  rq.faults = f;
+  rq.broken = f.at(0);
+  spec.map_name = old_map_name;
+  int usable = 0;
+  for (int i = 0; i < kLegs; ++i) usable += has_leg(f.ever(), i) ? 0 : 1;
+  if (usable < 3)
+    throw unprocessable("faults", "only " + std::to_string(usable) +
+                                      " legs are usable: a hexapod needs at least three to stand");
 }
 
 int parse_step_iterations(const json& body, const Limits& limits) {

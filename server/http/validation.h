@@ -38,8 +38,18 @@ struct RunSpec {
   PlanRequest request;
   std::string map_name;  // a built-in or saved name, or the inline map's name ("inline" if none)
   bool step_mode = false;
+  // "continue": {"run": id, "step": k} (docs/api.md "Replan from a step"): the run goes on
+  // from state k of that ended run's plan; resolved by continue_plan().
+  std::string continue_run;
+  int continue_step = -1;
+  FaultSchedule added_faults;  // with continue: the request's faults, each at step >= k
+  bool seed_given = false, method_given = false;
 };
 RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& limits);
+// With spec.continue_run: takes map, robot, params (and method, seed unless given) from the
+// ended run's plan, its states 0..k as the prefix, and its faults up to step k plus the
+// added ones. 400 naming continue.step / faults when they do not fit the plan.
+void continue_plan(RunSpec& spec, const Plan& old, const std::string& old_map_name);
 
 // POST /api/runs/{id}/step: the iteration count (default 1).
 int parse_step_iterations(const json& body, const Limits& limits);

@@ -85,6 +85,66 @@ TEST(HttpRuns, FaultsWithTheirStepAndThePaperPresetGiveTheCommandLinePlan) {
   EXPECT_EQ(r.json_body["error"]["field"], "faults[0]");
 }
 
+TEST(HttpRuns, ContinueFromAStepWithAFaultIsThePlanWithThatFaultScheduled) {
+  // "Replan from here": the free gait draws no random numbers, so continuing a healthy run
+  // from state k with L3 broken at k gives the plan of a run with L3@k from the start
+  // (docs/model.md §7.3); the first k+1 states are the healthy run's.
+  TestServer server;
+  const json params = json::object();
+  const std::string healthy_id = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}, {"seed", 5}});
+  const json healthy = wait_run_end(server.port(), healthy_id);
+  ASSERT_EQ(healthy["status"], "finished");
+  const json& states = healthy["plan"]["states"];
+  int k = -1;
+  for (std::size_t i = 3; i + 1 < states.size() && k < 0; ++i)
+    if (states[i]["contact"][2].get<bool>()) k = static_cast<int>(i);
+  ASSERT_GT(k, 0) << "L3 stands in some state 3.. before the end";
+  const std::string id = create_run(server.port(), {{"continue", {{"run", healthy_id}, {"step", k}}},
+                                                    {"faults", {{{"leg", 3}, {"step", k}}}}});
+  const json run = wait_run_end(server.port(), id);
+  ASSERT_EQ(run["status"], "finished");
+  EXPECT_EQ(run["method"], "free-gait");
+  PlanRequest rq = reference_request(small_map(), "free-gait", params, 5);
+  rq.faults.step[2] = k;
+  json got = without_timing(run["plan"]), want = without_timing(io::plan_to_json(make_plan(rq)));
+  // The free gait counts one iteration per transition tried: the continued run tried all
+  // but the first k.
+  EXPECT_EQ(got["result"]["iterations"].get<int>(), want["result"]["iterations"].get<int>() - k);
+  got["result"].erase("iterations");
+  want["result"].erase("iterations");
+  EXPECT_EQ(got, want);
+  for (int i = 0; i <= k; ++i) EXPECT_EQ(run["plan"]["states"][i], states[i]) << i;
+
+  // Another method may plan the rest; the prefix stays.
+  const std::string sid = create_run(server.port(), {{"continue", {{"run", healthy_id}, {"step", k}}},
+                                                     {"method", "sliding-mcts"}, {"faults", {{{"leg", 3}, {"step", k}}}}});
+  const json srun = wait_run_end(server.port(), sid);
+  ASSERT_EQ(srun["status"], "finished");
+  EXPECT_EQ(srun["plan"]["method"], "sliding-mcts");
+  for (int i = 0; i <= k; ++i) EXPECT_EQ(srun["plan"]["states"][i], states[i]) << i;
+  EXPECT_EQ(srun["plan"]["faults"], json::array({{{"leg", 3}, {"step", k}}}));
+
+  // Bad continuations name their field.
+  auto refused = [&](const json& body, int status, const std::string& field) {
+    const Reply r = post(server.port(), "/api/runs", body);
+    EXPECT_EQ(r.status, status) << r.body;
+    EXPECT_EQ(r.field(), field) << r.body;
+  };
+  const int last = static_cast<int>(states.size()) - 1;
+  refused({{"continue", {{"run", "r999"}, {"step", 1}}}}, 404, "continue.run");
+  refused({{"continue", {{"run", healthy_id}, {"step", last + 1}}}}, 400, "continue.step");
+  refused({{"continue", {{"run", healthy_id}, {"step", -1}}}}, 400, "continue.step");
+  refused({{"continue", {{"run", healthy_id}}}}, 400, "continue.step");
+  refused({{"continue", {{"step", 1}}}}, 400, "continue.run");
+  refused({{"continue", {{"run", healthy_id}, {"step", 2}, {"from", 1}}}}, 400, "continue.from");
+  refused({{"continue", {{"run", healthy_id}, {"step", 2}}}, {"map", "flat"}}, 400, "map");
+  refused({{"continue", {{"run", healthy_id}, {"step", 4}}}, {"faults", {{{"leg", 2}, {"step", 3}}}}}, 400, "faults");
+  refused({{"continue", {{"run", id}, {"step", k + 1}}}, {"faults", {{{"leg", 3}, {"step", k + 1}}}}}, 400, "faults");
+  const std::string paused = create_run(server.port(), long_run("step"));
+  refused({{"continue", {{"run", paused}, {"step", 0}}}}, 409, "continue.run");
+  del(server.port(), "/api/runs/" + paused);
+}
+
 TEST(HttpRuns, StepThenResumeGivesTheSamePlanAsARunToTheEnd) {
   TestServer server;
   const json params = {{"n_samp", 30}};

@@ -283,3 +283,71 @@ TEST(FaultSchedule, DescribeNamesEachLegInOrderWithItsStep) {
   EXPECT_EQ(f.at(12), static_cast<LegMask>(L(2) | L(4)));
   EXPECT_EQ(FaultSchedule{}.describe(), "");
 }
+
+namespace {
+// Same state, field by field (the continued plan copies the records exactly).
+void expect_same_state(const StateRecord& a, const StateRecord& b, int i) {
+  EXPECT_EQ(a.body, b.body) << "state " << i;
+  for (int leg = 0; leg < kLegs; ++leg) EXPECT_EQ(a.feet[leg], b.feet[leg]) << "state " << i << " L" << leg + 1;
+  EXPECT_EQ(a.contact, b.contact) << "state " << i;
+  EXPECT_EQ(a.support, b.support) << "state " << i;
+  EXPECT_EQ(a.step, b.step) << "state " << i;
+  EXPECT_EQ(a.margin, b.margin) << "state " << i;
+}
+}  // namespace
+
+TEST(ContinuePlan, ReplanFromStepKWithASupportLegBrokenKeepsStates0ToKAndPassesTheCheck) {
+  // "Replan from here" (POST /api/runs continue): a healthy plan, then L3 breaks at the
+  // first state k >= 3 where it stands (a support leg). The continued plan holds states
+  // 0..k of the healthy one unchanged, then new states with L3 lifted at the first
+  // transition and never landing again; hexplan check accepts the whole plan.
+  const MapSpec flat = io::load_map("flat");
+  for (Method method : {Method::FreeGait, Method::SlidingMcts, Method::FastMctsExpert, Method::Tripod}) {
+    SCOPED_TRACE(method_info(method).name);
+    const Plan healthy = make_plan(request(flat, preset_params("extended"), {}, method));
+    ASSERT_GE(healthy.states.size(), 5u);
+    int k = -1;
+    for (std::size_t i = 3; i < healthy.states.size() && k < 0; ++i)
+      if (has_leg(healthy.states[i].contact, 2)) k = static_cast<int>(i);
+    ASSERT_GT(k, 0);
+    FaultSchedule faults;
+    faults.step[2] = k;
+    PlanRequest rq = request(flat, preset_params("extended"), faults, method);
+    rq.prefix.assign(healthy.states.begin(), healthy.states.begin() + k + 1);
+    const Plan cont = make_plan(rq);
+    ASSERT_GT(static_cast<int>(cont.states.size()), k + 1) << cont.result.reason;
+    for (int i = 0; i <= k; ++i) expect_same_state(cont.states[i], healthy.states[i], i);
+    EXPECT_TRUE(has_leg(cont.states[k].contact, 2));  // broken at k while standing on it
+    for (std::size_t i = k + 1; i < cont.states.size(); ++i) EXPECT_FALSE(has_leg(cont.states[i].contact, 2)) << i;
+    EXPECT_EQ(cont.faults.step[2], k);
+    EXPECT_EQ(cont.faults.ever(), L(3));
+    EXPECT_EQ(violations_text(check_plan(cont)), "");
+    if (method == Method::FreeGait) {
+      // The free gait draws no random numbers: continuing from k is the same plan as
+      // planning from the start with the fault scheduled at k.
+      const Plan scheduled = make_plan(request(flat, preset_params("extended"), faults, method));
+      ASSERT_EQ(scheduled.states.size(), cont.states.size());
+      for (std::size_t i = 0; i < cont.states.size(); ++i) expect_same_state(cont.states[i], scheduled.states[i], static_cast<int>(i));
+    }
+  }
+}
+
+TEST(ContinuePlan, AFootOffEveryFootholdIsRefused) {
+  const MapSpec flat = io::load_map("flat");
+  const Plan healthy = make_plan(request(flat, preset_params("extended"), {}));
+  ASSERT_GE(healthy.states.size(), 3u);
+  PlanRequest rq = request(flat, preset_params("extended"), {});
+  rq.prefix.assign(healthy.states.begin(), healthy.states.begin() + 3);
+  int leg = 0;
+  while (!has_leg(rq.prefix[1].contact, leg)) ++leg;  // a foot on the ground in state 1
+  // Half a grid cell (0.1 m) off: 0.05 m from the nearest grid foothold. (A start-pad
+  // foothold lies off the grid, but state 1 stands on grid points after its swing.)
+  rq.prefix[1].feet[leg] += Vec2(0.05, 0);
+  try {
+    PlanRun run(rq);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string want = "state 1: the foot of L" + std::to_string(leg + 1) + " is on no foothold";
+    EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
+  }
+}
