@@ -126,12 +126,21 @@ export class GaitChart {
 // The gait chart of a plan's states: for transition k, a leg is support when states[k].support
 // says so; when it ends up and faulty, fault if it is broken (a leg of `broken`, 1-6) and
 // held (held up: no foothold it could reach) otherwise; else swing.
+// broken: a Set of legs broken from the start, or a Map leg -> the step it breaks at (a
+// plan's `faults`, see faultSteps): a leg up at transition k is red once broken, else grey.
 export function gaitFromStates(states, broken = new Set()) {
   const cols = [];
+  const brokenBy = (leg, k) => (broken instanceof Map ? broken.has(leg) && broken.get(leg) <= k : broken.has(leg));
   for (let k = 1; k < states.length; k++) {
     const s = states[k];
     cols.push(Array.from({ length: 6 }, (_, i) =>
-      s.support && s.support[i] ? 'support' : s.fault && s.fault[i] ? (broken.has(i + 1) ? 'fault' : 'held') : 'swing'));
+      s.support && s.support[i] ? 'support' : s.fault && s.fault[i] ? (brokenBy(i + 1, k) ? 'fault' : 'held') : 'swing'));
   }
   return cols;
+}
+
+// A plan's faults ([{leg, step}], docs/api.md) as a Map leg -> step, or null without any.
+export function faultSteps(plan) {
+  if (!plan || !Array.isArray(plan.faults) || !plan.faults.length) return null;
+  return new Map(plan.faults.map((f) => [f.leg, f.step]));
 }

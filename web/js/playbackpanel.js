@@ -26,6 +26,18 @@ export function installPlaybackPanel(ctx) {
     $('#prev-step').disabled = n === 0;
     $('#next-step').disabled = n === 0;
     gait.setCursor(n ? k : -1);
+    // replan from here: an ended run's plan, at a whole step before its end
+    const ended = !!(ctx.run.plan && ctx.run.run && !ctx.run.active && !ctx.run.busy);
+    $('#replan').disabled = !ended || n === 0;
+    $('#replan-leg').disabled = !ended || n === 0;
+  }
+
+  async function replan() {
+    app.followLive = false;
+    player.pause();
+    const k = Math.round(player.t);
+    player.seek(k);
+    await ctx.runs.replanFrom(k, Number($('#replan-leg').value));
   }
 
   function step(d) {
@@ -50,6 +62,7 @@ export function installPlaybackPanel(ctx) {
     $('#next-step').addEventListener('click', () => step(1));
     $('#playback').addEventListener('input', (e) => { app.followLive = false; player.pause(); player.seek(Number(e.target.value)); });
     $('#playback').addEventListener('change', () => ctx.url.save());
+    $('#replan').addEventListener('click', replan);
     $('#speed').addEventListener('change', (e) => { player.speed = Number(e.target.value); });
   }
 

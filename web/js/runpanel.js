@@ -5,7 +5,7 @@ import { api } from './api.js';
 import { $, $$, toast, fmt, fmtCount, download, downloadBlob, setText, setDisabled } from './ui.js';
 import { validateMap } from './mapmodel.js';
 import { NONE } from './tree.js';
-import { gaitFromStates } from './gaitchart.js';
+import { gaitFromStates, faultSteps } from './gaitchart.js';
 import { summary } from './compare.js';
 
 export function installRunPanel(ctx) {
@@ -69,6 +69,31 @@ export function installRunPanel(ctx) {
     await run.step(n);
   }
 
+  // "Break & replan from here": leg breaks at step k of the ended run's plan; a new run
+  // continues that plan from state k with the selected method (POST /api/runs continue).
+  async function replanFrom(k, leg) {
+    if (run.busy || run.active || !run.plan || !run.run) return false;
+    const p = methods.problem();
+    if (p) { toast(p, 'error'); return false; }
+    const from = run.run;
+    const body = { continue: { run: from.id, step: k }, faults: [{ leg, step: k }], method: methods.method, seed: seedValue(), mode: 'run' };
+    const params = methods.requestParams(methods.method);
+    if (Object.keys(params).length) toast('Replan keeps the continued run\'s parameters; the panel\'s changes apply to new runs.', 'info', 4000);
+    app.ghosts = [];
+    app.selectedNode = NONE;
+    app.pendingStep = k;  // show state k once the new plan is in
+    app.followLive = false;
+    const brokenAtStart = run.plan.broken_legs || [];
+    player.clear();
+    ctx.search.clearNode();
+    run.brokenAtStart = brokenAtStart;
+    const ok = await run.start(body);
+    if (ok) run.brokenAtStart = brokenAtStart;
+    updateRunUi();
+    ctx.url.save();
+    return ok;
+  }
+
   function clearRunView() {
     run.reset();
     app.ghosts = [];
@@ -105,7 +130,7 @@ export function installRunPanel(ctx) {
   function onFinished(r) {
     const plan = r.plan;
     if (plan && plan.states) {
-      gait.set(gaitFromStates(plan.states, new Set(plan.broken_legs || run.brokenAtStart || [])));
+      gait.set(gaitFromStates(plan.states, faultSteps(plan) || new Set(plan.broken_legs || run.brokenAtStart || [])));
       player.load(plan.states);
       const pending = app.pendingStep;
       app.pendingStep = undefined;
@@ -135,6 +160,7 @@ export function installRunPanel(ctx) {
   }
 
   function updateRunUi() {
+    if (ctx.playback) ctx.playback.update();  // the replan control follows the run's state
     const st = run.uiStatus;
     const el = $('#status');
     setText(el, st);
@@ -240,5 +266,5 @@ export function installRunPanel(ctx) {
     $('#export-image').addEventListener('click', exportImage);
   }
 
-  return { runBody, seedValue, startRun, onRun, onStep, clearRunView, showError, addGhost, onLiveStates, onFinished, openRun, update: updateRunUi, bind };
+  return { runBody, seedValue, startRun, replanFrom, onRun, onStep, clearRunView, showError, addGhost, onLiveStates, onFinished, openRun, update: updateRunUi, bind };
 }
