@@ -61,6 +61,13 @@ std::string violations_text(const std::vector<Violation>& vs) {
   return s;
 }
 
+// The first state k >= from in which `leg` (0-based) stands on the ground, or -1.
+int first_state_standing(const Plan& plan, int leg, std::size_t from) {
+  for (std::size_t i = from; i < plan.states.size(); ++i)
+    if (has_leg(plan.states[i].contact, leg)) return static_cast<int>(i);
+  return -1;
+}
+
 }  // namespace
 
 TEST(Presets, PaperIsTheDefaultStructAndExtendedTurnsOnTheThreeExtensions) {
@@ -216,9 +223,7 @@ TEST(MidWalkFault, ASupportLegIsLiftedAtTheFirstTransitionThatCanAndNeverLandsAg
   const MapSpec flat = io::load_map("flat");
   const Plan healthy = make_plan(request(flat, preset_params("extended"), {}));
   ASSERT_EQ(healthy.result.status, PlanStatus::Goal);
-  int k = -1;
-  for (std::size_t i = 3; i < healthy.states.size() && k < 0; ++i)
-    if (has_leg(healthy.states[i].contact, 2)) k = static_cast<int>(i);
+  const int k = first_state_standing(healthy, 2, 3);
   ASSERT_GT(k, 0);
   FaultSchedule faults;
   faults.step[2] = k;
@@ -306,9 +311,7 @@ TEST(ContinuePlan, ReplanFromStepKWithASupportLegBrokenKeepsStates0ToKAndPassesT
     SCOPED_TRACE(method_info(method).name);
     const Plan healthy = make_plan(request(flat, preset_params("extended"), {}, method));
     ASSERT_GE(healthy.states.size(), 5u);
-    int k = -1;
-    for (std::size_t i = 3; i < healthy.states.size() && k < 0; ++i)
-      if (has_leg(healthy.states[i].contact, 2)) k = static_cast<int>(i);
+    const int k = first_state_standing(healthy, 2, 3);
     ASSERT_GT(k, 0);
     FaultSchedule faults;
     faults.step[2] = k;
