@@ -101,9 +101,10 @@ for (const [label, viewport] of Object.entries(VIEWPORTS)) {
       assert.equal(s.tree.nodes, srv.body.tree.id.length);
       assert.ok(s.tree.nodes >= 1);
       assert.ok(s.committedSteps >= 2);
-      // and L2 stayed up in every committed state
+      // and L2 was up in every committed state after the start (the extended model breaks
+      // it while the robot stands on all six, docs/model.md §7.3; the first transition lifts it)
       const states = await page.evaluate(() => window.__hexplanApp.run.states.filter(Boolean).map((st) => st.contact[1]));
-      assert.ok(states.length > 1 && states.every((c) => c === false));
+      assert.ok(states.length > 1 && states.slice(1).every((c) => c === false));
       await reachAll(page);
       await click(page, '#cancel');
       await waitState(page, (s) => s.status === 'finished');
