@@ -1,7 +1,7 @@
 // The map picker's Delete button: deletes the selected saved map on the server
 // (DELETE /api/maps/{name}, docs/api.md) after a confirmation, then drops it from the
 // picker. Built-in maps cannot be deleted: the button is disabled for them. Self-contained:
-// it watches the picker (main.js rebuilds its options) and needs nothing from main.js.
+// it watches the picker (the map panel rebuilds its options) and needs nothing else.
 import { api } from './api.js';
 
 const select = document.getElementById('map-select');
@@ -33,7 +33,6 @@ async function onDelete() {
   } catch (e) {
     window.alert(`Could not delete "${o.value}": ${e.message}`);
   }
-  setInterval(update, 500);  // main.js also sets the picker's value without an event
   update();
 }
 
@@ -41,6 +40,6 @@ if (select && button) {
   button.addEventListener('click', onDelete);
   select.addEventListener('change', update);
   new MutationObserver(update).observe(select, { childList: true, subtree: true, attributes: true, attributeFilter: ['disabled'] });
-  setInterval(update, 500);  // main.js also sets the picker's value without an event
+  setInterval(update, 500);  // the map panel also sets the picker's value without an event
   update();
 }

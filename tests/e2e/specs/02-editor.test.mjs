@@ -125,3 +125,35 @@ test('an invalid edit gets a clear message', async () => {
     await app.close();
   }
 });
+
+// A saved map is deleted from the picker: Delete is disabled for built-in maps, asks first,
+// and a declined question keeps the map; accepted, the server answers 404 for it and the
+// picker no longer offers it.
+test('delete a saved map from the picker, after changing your mind once', async () => {
+  const name = 'e2e-delete-' + process.pid;
+  const map = (await api('GET', '/api/maps/flat')).body;
+  const put = await api('PUT', `/api/maps/${name}`, { ...map, name });
+  assert.ok(put.status === 200 || put.status === 201, `PUT answered ${put.status}`);
+  const app = await openApp('map=flat');
+  try {
+    const { page, errors } = app;
+    const button = page.getByTestId('delete-map-button');
+    assert.equal(await button.isDisabled(), true, 'a built-in map cannot be deleted');
+    await page.getByTestId('map-select').selectOption(name);
+    await waitState(page, (s, n) => s.map.name === n, name);
+    await page.waitForFunction(() => !document.getElementById('delete-map').disabled, null, { timeout: 5000 });
+    // first the user says no: nothing happens
+    page.once('dialog', (d) => d.dismiss());
+    await button.click();
+    assert.equal((await api('GET', `/api/maps/${name}`)).status, 200);
+    // then yes
+    page.once('dialog', (d) => d.accept());
+    await button.click();
+    await page.waitForFunction((n) => ![...document.querySelectorAll('#map-select option')].some((o) => o.value === n), name, { timeout: 5000 });
+    assert.equal((await api('GET', `/api/maps/${name}`)).status, 404);
+    assert.ok(!(await api('GET', '/api/maps')).body.some((m) => m.name === name), 'the list no longer has it');
+    assert.deepEqual(errors, []);
+  } finally {
+    await app.close();
+  }
+});
