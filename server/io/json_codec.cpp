@@ -511,7 +511,11 @@ Plan plan_from_json(const json& j) {
         if (st == status_name(cand)) p.result.status = cand;
     }
     if (auto s = r.find("reason"); s != r.end() && s->is_string()) p.result.reason = s->get<std::string>();
-    p.result.reached_goal = r.value("reached_goal", false);
+    if (auto g = r.find("reached_goal"); g != r.end()) {
+      // a checked type: json::value() would throw json's own type_error for "yes" or 1
+      if (!g->is_boolean()) throw InputError("result.reached_goal", "must be true or false");
+      p.result.reached_goal = g->get<bool>();
+    }
     p.result.advance = number_or(r, "result", "advance", 0, -1e6, 1e6);
     p.result.steps = static_cast<int>(number_or(r, "result", "steps", 0, 0, 1e9));
     p.result.avg_step_length = number_or(r, "result", "avg_step_length", 0, -1e6, 1e6);

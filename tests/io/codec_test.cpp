@@ -123,6 +123,23 @@ TEST(PlanCodec, RoundTripKeepsEveryState) {
   EXPECT_EQ(j["broken_legs"], json::array({5}));
 }
 
+// Found by fuzz_plan (its input is in tests/fuzz/corpus/plan): a result whose reached_goal
+// is not a boolean threw json's own type_error instead of an error naming the field.
+TEST(PlanCodec, ANonBooleanReachedGoalNamesTheField) {
+  PlanRequest rq;
+  rq.map = io::load_map("flat");
+  rq.method = Method::Tripod;
+  rq.params.step_cap = 2;
+  json j = io::plan_to_json(make_plan(rq));
+  for (const json& bad : {json("yes"), json(1), json(nullptr)}) {
+    j["result"]["reached_goal"] = bad;
+    const std::string msg = error_of([&] { io::plan_from_json(j); });
+    EXPECT_NE(msg.find("result.reached_goal"), std::string::npos) << bad.dump() << ": " << msg;
+  }
+  j["result"]["reached_goal"] = true;
+  EXPECT_TRUE(io::plan_from_json(j).result.reached_goal);
+}
+
 TEST(Maps, BuiltInMapsLoadAndRandomFieldsExpand) {
   const std::vector<std::string> names = io::builtin_map_names();
   const std::vector<std::string> expected = {"bricks", "flat", "hole", "random-300", "random-350", "random-400",
