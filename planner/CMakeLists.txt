@@ -8,6 +8,10 @@ add_library(hexplan_planner STATIC
   terrain/terrain.cpp
   gait/support_state.cpp
   gait/transition.cpp
+  gait/support_states.cpp
+  gait/body_sway.cpp
+  gait/footholds.cpp
+  gait/policies.cpp
   plan/planner.cpp
   plan/validate.cpp
   plan/stance.cpp

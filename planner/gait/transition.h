@@ -91,8 +91,15 @@ struct SupportOption {
   double next_margin = -std::numeric_limits<double>::infinity();
 };
 
+// The model's code, by concern: transition.cpp (frame, MD, KM, margins), support_states.cpp
+// (feasibility, MS_s, the broken-leg rule), body_sway.cpp (headings), footholds.cpp (foothold
+// choice and score), policies.cpp (action space, random, expert and scheduled steps).
 class TransitionModel {
 public:
+  // A COG this close to the reduced polygon's boundary counts as on it (m): a body that moved
+  // exactly AA ends there, and rounding must not decide whether it may stand.
+  static constexpr double kMarginTolerance = 1e-9;
+
   TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, const FaultSchedule& faults);
   // Legs broken at the start.
   TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, LegMask broken)
@@ -125,9 +132,6 @@ public:
   // the broken-leg rule (§7.3). `loop_rule` drops the support state
   // that reached x unless it moves the body by >= progress_eps.
   void feasible_supports(const HexState& x, std::vector<SupportOption>& out, bool loop_rule = true) const;
-  // The same, computed the plain way (a convex hull per support state): the reference the
-  // tests hold the fast path to.
-  void feasible_supports_reference(const HexState& x, std::vector<SupportOption>& out, bool loop_rule = true) const;
   // The step lengths of the MCTS action space for MS: {MS/3, 2MS/3, MS}, or {0} when MS = 0.
   static int step_options(double max_step, std::array<double, 3>& steps);
 

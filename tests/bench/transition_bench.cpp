@@ -4,6 +4,7 @@
 #include "plan/planner.h"
 #include "search/sliding_mcts.h"
 #include "gait/hex_domain.h"
+#include "../planner/reference_feasibility.h"
 
 #include <benchmark/benchmark.h>
 
@@ -60,7 +61,7 @@ void BM_FeasibleSupportsReference(benchmark::State& st) {
   std::vector<SupportOption> out;
   std::size_t i = 0;
   for (auto _ : st) {
-    f.model->feasible_supports_reference(f.states[i++ % f.states.size()], out);
+    hexplan::testing::reference_feasible_supports(*f.model, f.states[i++ % f.states.size()], out);
     benchmark::DoNotOptimize(out.data());
   }
 }

@@ -2,6 +2,7 @@
 // resolution, feasibility and the expert's choice on constructed cases.
 #include "gait/transition.h"
 #include "plan/planner.h"
+#include "reference_feasibility.h"
 
 #include <gtest/gtest.h>
 
@@ -124,7 +125,7 @@ TEST(Model, FastFeasibilityAndMarginsMatchThePlainHullComputation) {
     for (int step = 0; step < 60; ++step) {
       std::vector<SupportOption> fast, plain;
       model.feasible_supports(x, fast);
-      model.feasible_supports_reference(x, plain);
+      hexplan::testing::reference_feasible_supports(model, x, plain);
       ASSERT_EQ(fast.size(), plain.size());
       for (std::size_t k = 0; k < fast.size(); ++k) {
         ASSERT_EQ(fast[k].support, plain[k].support);

@@ -1,0 +1,182 @@
+// Foothold choice (docs/model.md §6.3-§6.4): the candidates of each swing leg, the
+// exhaustive (or top-k) search over their combinations by the foothold score, with an
+// exact upper bound that skips hopeless combinations; legs without a foothold held up.
+#include "gait/transition.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace hexplan {
+
+namespace {
+// The exhaustive foothold search covers at most this many combinations (docs/model.md §6.3).
+constexpr long kExhaustiveCombinations = 64;
+// Unit vectors every 22.5 degrees: the directions of the support-function bound in land().
+constexpr double kBoundDirections[16][2] = {
+    {1, 0}, {0.9238795325112867, 0.3826834323650898}, {0.7071067811865476, 0.7071067811865476},
+    {0.3826834323650898, 0.9238795325112867}, {0, 1}, {-0.3826834323650898, 0.9238795325112867},
+    {-0.7071067811865476, 0.7071067811865476}, {-0.9238795325112867, 0.3826834323650898}, {-1, 0},
+    {-0.9238795325112867, -0.3826834323650898}, {-0.7071067811865476, -0.7071067811865476},
+    {-0.3826834323650898, -0.9238795325112867}, {0, -1}, {0.3826834323650898, -0.9238795325112867},
+    {0.7071067811865476, -0.7071067811865476}, {0.9238795325112867, -0.3826834323650898}};
+}  // namespace
+
+bool TransitionModel::land(const HexState& x, const SupportOption& opt, double step, int count,
+                           std::vector<HexState>& out, bool fault_tolerant) const {
+  const LegMask s = opt.support;
+  HexState next;
+  next.body = x.body + step * opt.dir;
+  next.support = s;
+  next.step = step;
+  next.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
+  next.broken = faults_.at(next.index);
+  next.replaced = step < params_.progress_eps;
+  next.advance = (next.body - start_).dot(start_dir_);
+  const Vec2 back = -motion_direction(next.body);
+
+  // Candidate footholds of each swing leg, best kinematic margin first.
+  std::array<FootholdId, kLegs> occupied_ids;
+  int n_occupied = 0;
+  for (int j = 0; j < kLegs; ++j)
+    if (has_leg(s, j)) occupied_ids[n_occupied++] = x.foot[j];
+  std::array<int, kLegs> swing{};
+  int n_swing = 0;
+  long product = 1;
+  for (int i = 0; i < kLegs; ++i) {
+    if (has_leg(s, i)) {
+      next.foot[i] = x.foot[i];
+      continue;
+    }
+    next.foot[i] = kNoFoothold;
+    if (has_leg(x.broken, i)) continue;  // a broken leg is lifted for good, never lands again
+    const AnnularSector ws = workspace(i, next.body);
+    scratch_ids_.clear();
+    terrain_.query(ws, scratch_ids_);
+    auto& cand = scratch_candidates_[i];
+    cand.clear();
+    const Vec2 nominal = next.body + nominal_offset_[i];
+    for (FootholdId id : scratch_ids_) {
+      bool occupied = false;  // a support foot already stands there
+      for (int j = 0; j < n_occupied; ++j) occupied = occupied || occupied_ids[j] == id;
+      if (occupied) continue;
+      const Vec2& p = terrain_.foothold(id);
+      cand.push_back({id, ws.exit_distance(p, back), (p - nominal).norm()});
+    }
+    if (cand.empty()) {
+      if (!fault_tolerant) return false;
+      continue;  // environmental fault leg: held up, floats at its nominal position
+    }
+    std::sort(cand.begin(), cand.end(), [&](const Candidate& a, const Candidate& b) {
+      if (a.km != b.km) return a.km > b.km;
+      if (a.nominal != b.nominal) return a.nominal < b.nominal;
+      const Vec2 &pa = terrain_.foothold(a.id), &pb = terrain_.foothold(b.id);
+      return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
+    });
+    swing[n_swing++] = i;
+    product = std::min(product * static_cast<long>(cand.size()), kExhaustiveCombinations + 1);
+  }
+  std::array<int, kLegs> size{};
+  for (int k = 0; k < n_swing; ++k) {
+    const int n = static_cast<int>(scratch_candidates_[swing[k]].size());
+    size[k] = product > kExhaustiveCombinations ? std::min(n, params_.foothold_top_k) : n;
+  }
+
+  // Exhaustive search over the (kept) combinations; the best `count` distinct ones win.
+  // Ties keep the earlier combination in candidate order (higher KM for lower legs).
+  struct Scored {
+    double score, margin;
+    std::array<int, kLegs> pick;
+  };
+  std::array<Scored, 8> best;
+  int n_best = 0;
+  count = std::clamp(count, 1, 8);
+  std::array<int, kLegs> pick{};
+  std::array<Vec2, kLegs> by_leg, pts;  // ground feet after landing, by leg and in leg order
+  LegMask down = s;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(s, i)) by_leg[i] = terrain_.foothold(x.foot[i]);
+  for (int k = 0; k < n_swing; ++k) down |= leg_bit(swing[k]);
+
+  // An upper bound on SM after landing, whatever the combination: the polygon lies in the
+  // hull of the support feet and every kept candidate, and SM <= its support function
+  // max_q u.(q - COG) in any direction u. A combination whose KM term plus this bound
+  // cannot beat the kept scores is skipped without computing its polygon (exactly the same
+  // result as scoring it: the bound is padded by more than rounding).
+  double sm_bound = std::numeric_limits<double>::infinity();
+  long combinations = 1;
+  for (int k = 0; k < n_swing; ++k) combinations *= size[k];
+  if (combinations > 1) {  // a single combination needs no bound
+    auto& rel = scratch_points_;
+    rel.clear();
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(s, i)) rel.push_back(by_leg[i] - next.body);
+    for (int k = 0; k < n_swing; ++k)
+      for (int c = 0; c < size[k]; ++c) rel.push_back(terrain_.foothold(scratch_candidates_[swing[k]][c].id) - next.body);
+    constexpr int kDirections = 16;
+    for (int u = 0; u < kDirections; ++u) {
+      const double ux = kBoundDirections[u][0], uy = kBoundDirections[u][1];
+      double h = -std::numeric_limits<double>::infinity();
+      for (const Vec2& q : rel) h = std::max(h, ux * q.x() + uy * q.y());
+      sm_bound = std::min(sm_bound, h);
+    }
+    sm_bound += 1e-9;
+  }
+  while (true) {
+    bool distinct = true;
+    double km_sum = 0;
+    for (int k = 0; k < n_swing && distinct; ++k) {
+      const Candidate& c = scratch_candidates_[swing[k]][pick[k]];
+      for (int j = 0; j < k; ++j) distinct = distinct && scratch_candidates_[swing[j]][pick[j]].id != c.id;
+      km_sum += c.km;
+    }
+    const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
+    const bool hopeless = n_best == count && params_.w_km * mean_km + params_.w_sm * sm_bound <= best[count - 1].score;
+    if (distinct && !hopeless) {
+      for (int k = 0; k < n_swing; ++k) by_leg[swing[k]] = terrain_.foothold(scratch_candidates_[swing[k]][pick[k]].id);
+      int n = 0;
+      for (int i = 0; i < kLegs; ++i)
+        if (has_leg(down, i)) pts[n++] = by_leg[i];
+      // The COG is inside the support polygon (SM_s >= BM_min at the new pose), so with the
+      // feet in leg order around it the star-shaped pass applies.
+      const double sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body)
+                                               : hull_margin(pts.data(), n, next.body);
+      const double score = params_.w_km * mean_km + params_.w_sm * sm;
+      // Insert into the sorted top list (strictly better moves ahead).
+      int pos = n_best;
+      while (pos > 0 && score > best[pos - 1].score) --pos;
+      if (pos < count) {
+        for (int j = std::min(n_best, count - 1); j > pos; --j) best[j] = best[j - 1];
+        best[pos] = {score, sm, pick};
+        n_best = std::min(n_best + 1, count);
+      }
+    }
+    int k = 0;  // next combination (mixed radix: the last swing leg changes fastest)
+    for (k = n_swing - 1; k >= 0; --k) {
+      if (++pick[k] < size[k]) break;
+      pick[k] = 0;
+    }
+    if (k < 0) break;
+  }
+  if (n_best == 0) return false;  // swing legs compete for the same single footholds
+  for (int j = 0; j < n_best; ++j) {
+    HexState y = next;
+    for (int k = 0; k < n_swing; ++k) y.foot[swing[k]] = scratch_candidates_[swing[k]][best[j].pick[k]].id;
+    y.margin = best[j].margin;
+    out.push_back(y);
+  }
+  return true;
+}
+
+double TransitionModel::foothold_score(const HexState& x, LegMask swing) const {
+  double km = 0;
+  int n = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(swing, i)) {
+      km += kinematic_margin(x, i);
+      ++n;
+    }
+  return params_.w_km * (n > 0 ? km / n : 0.0) + params_.w_sm * x.margin;
+}
+
+}  // namespace hexplan
