@@ -49,17 +49,32 @@ void add_run_routes(Context& ctx) {
   http.Post("/api/runs", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
     RunSpec spec = parse_run_spec(parse_body(req, ctx.limits), ctx.maps, ctx.limits);
     if (!spec.continue_run.empty()) {  // replan from state k of an ended run
-      std::shared_ptr<Run> old;
-      try {
-        old = ctx.runs.get(spec.continue_run);
-      } catch (const ApiError& e) {
-        throw ApiError(404, "not_found", std::string("continue.run: ") + e.what(), "continue.run");
-      }
+      // The run in memory, else the one kept on disk (an ended run outlives the process
+      // that made it, so a "continued run" link still opens after a restart).
+      const std::string& id = spec.continue_run;
       Plan plan;
-      if (!old->final_plan(plan, nullptr))
-        throw ApiError(409, "conflict", "continue.run: run " + spec.continue_run + " has not ended (cancel it or wait)",
-                       "continue.run");
-      continue_plan(spec, plan, old->summary().value("map", std::string("inline")));
+      std::string map_name;
+      if (auto saved = saved_run(ctx, id)) {
+        if (!(*saved)["plan"].is_object())
+          throw ApiError(409, "conflict", "continue.run: run " + id + " has no plan (it failed)", "continue.run");
+        plan = io::plan_from_json((*saved)["plan"]);
+        map_name = saved->value("map", std::string("inline"));
+      } else {
+        std::shared_ptr<Run> old;
+        try {
+          old = ctx.runs.get(id);
+        } catch (const ApiError& e) {
+          throw ApiError(404, "not_found",
+                         "continue.run: no run \"" + id + "\" in memory or on disk (the newest " +
+                             std::to_string(ctx.limits.max_saved_runs) + " ended runs are kept)",
+                         "continue.run");
+        }
+        if (!old->final_plan(plan, nullptr))
+          throw ApiError(409, "conflict", "continue.run: run " + id + " has not ended (cancel it or wait)",
+                         "continue.run");
+        map_name = old->summary().value("map", std::string("inline"));
+      }
+      continue_plan(spec, plan, map_name);
     }
     const bool step = spec.step_mode;
     const auto run = ctx.runs.create(std::move(spec));

@@ -205,6 +205,22 @@ std::uint64_t seed_value(const json& j, const std::string& field) {
   return static_cast<std::uint64_t>(whole_number(j, field, 0, (std::int64_t{1} << 53)));
 }
 
+// A run's params: the preset's defaults (the extended model unless params.preset says
+// otherwise), the given values over them, then the server's caps.
+Params run_params(const json& given, const Limits& limits) {
+  Params p = io::params_from_json(given, preset_params(kDefaultPreset), "params");
+  if (p.max_nodes > limits.max_nodes)
+    throw invalid_field("params.max_nodes", "the server allows at most " + std::to_string(limits.max_nodes) + " nodes per run");
+  if (p.time_limit_s > limits.max_time_s)
+    throw invalid_field("params.time_limit_s", "the server allows at most " + std::to_string(static_cast<int>(limits.max_time_s)) +
+                                                   " s of planning per run");
+  if (p.time_limit_s <= 0) p.time_limit_s = limits.max_time_s;
+  if (p.threads > limits.max_run_threads)
+    throw invalid_field("params.threads", "the server runs each search on " + std::to_string(limits.max_run_threads) +
+                                              " thread (runs share the machine; an iteration stays one sample)");
+  return p;
+}
+
 RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& limits) {
   expect_object(body, "");
   only_fields(body, "", {"map", "method", "params", "broken_legs", "faults", "seed", "mode", "continue"});
@@ -222,9 +238,14 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
     if (step == it->end()) throw invalid_field("continue.step", "is required: the plan state to replan from");
     spec.continue_run = run->get<std::string>();
     spec.continue_step = static_cast<int>(whole_number(*step, "continue.step", 0, 10000));
-    for (const char* f : {"map", "params", "broken_legs"})
+    for (const char* f : {"map", "broken_legs"})
       if (body.contains(f))
         throw invalid_field(f, "comes from the continued run (continue.run); leave it out");
+    // params given with continue are the new run's, read as for a run from the start
+    // (over the preset's defaults); absent, the continued run's params are kept.
+    it = body.find("params");
+    spec.params_given = it != body.end();
+    if (spec.params_given) rq.params = run_params(*it, limits);
     auto mode = body.find("mode");
     if (mode != body.end() && mode->is_string() && mode->get<std::string>() == "step")
       spec.step_mode = true;
@@ -267,18 +288,8 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
   }
   rq.robot = io::load_robot("elspider");
 
-  rq.params = preset_params(kDefaultPreset);  // the extended model unless params.preset says otherwise
   it = body.find("params");
-  if (it != body.end()) rq.params = io::params_from_json(*it, rq.params, "params");
-  if (rq.params.max_nodes > limits.max_nodes)
-    throw invalid_field("params.max_nodes", "the server allows at most " + std::to_string(limits.max_nodes) + " nodes per run");
-  if (rq.params.time_limit_s > limits.max_time_s)
-    throw invalid_field("params.time_limit_s", "the server allows at most " + std::to_string(static_cast<int>(limits.max_time_s)) +
-                                                   " s of planning per run");
-  if (rq.params.time_limit_s <= 0) rq.params.time_limit_s = limits.max_time_s;
-  if (rq.params.threads > limits.max_run_threads)
-    throw invalid_field("params.threads", "the server runs each search on " + std::to_string(limits.max_run_threads) +
-                                              " thread (runs share the machine; an iteration stays one sample)");
+  rq.params = run_params(it != body.end() ? *it : json::object(), limits);
 
   it = body.find("broken_legs");
   if (it != body.end()) rq.broken = io::broken_from_json(*it, "broken_legs");
@@ -315,7 +326,7 @@ void continue_plan(RunSpec& spec, const Plan& old, const std::string& old_map_na
                                              std::to_string(last));
   rq.map = old.map;
   rq.robot = old.robot;
-  rq.params = old.params;
+  if (!spec.params_given) rq.params = old.params;
   if (!spec.method_given) rq.method = old.method;
   if (!spec.seed_given) rq.seed = old.seed;
   rq.prefix.assign(old.states.begin(), old.states.begin() + k + 1);

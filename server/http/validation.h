@@ -44,10 +44,14 @@ struct RunSpec {
   std::string continue_run;
   int continue_step = -1;
   FaultSchedule added_faults;  // with continue: the request's faults, each at step >= k
-  bool seed_given = false, method_given = false;
+  bool seed_given = false, method_given = false, params_given = false;
 };
+// The params of a new run from the request's "params" object (docs/api.md): the preset's
+// defaults with the given values over them, checked against the server's caps (400 naming
+// params.<name>); time_limit_s 0 becomes the server's cap.
+Params run_params(const json& given, const Limits& limits);
 RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& limits);
-// With spec.continue_run: takes map, robot, params (and method, seed unless given) from the
+// With spec.continue_run: takes map, robot (and params, method, seed unless given) from the
 // ended run's plan, its states 0..k as the prefix, and its faults up to step k plus the
 // added ones. 400 naming continue.step / faults when they do not fit the plan.
 void continue_plan(RunSpec& spec, const Plan& old, const std::string& old_map_name);

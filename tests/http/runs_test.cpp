@@ -145,6 +145,56 @@ TEST(HttpRuns, ContinueFromAStepWithAFaultIsThePlanWithThatFaultScheduled) {
   del(server.port(), "/api/runs/" + paused);
 }
 
+TEST(HttpRuns, ContinueWithParamsUsesThemAndOpensARunKeptOnlyOnDisk) {
+  // The page replans with what it has selected now: params given with continue are the new
+  // run's (over the preset's defaults, as for a run from the start), not the old run's. The
+  // continued run here has left memory (only one ended run is kept there) and is read back
+  // from <maps-dir>/.runs, as after a restart.
+  http::Limits limits;
+  limits.max_finished_runs = 1;
+  TestServer server(limits);
+  const std::string old_id = create_run(server.port(), {{"map", small_map()}, {"method", "free-gait"}, {"seed", 5}});
+  const json old = wait_run_end(server.port(), old_id);
+  ASSERT_EQ(old["status"], "finished");
+  wait_run_end(server.port(), create_run(server.port(), {{"map", small_map()}, {"method", "tripod"}}));
+  ASSERT_NE(get(server.port(), "/api/runs").json_body[0]["id"], old_id) << "the old run left memory";
+  const json& states = old["plan"]["states"];
+  int k = -1;
+  for (std::size_t i = 3; i + 1 < states.size() && k < 0; ++i)
+    if (states[i]["contact"][2].get<bool>()) k = static_cast<int>(i);
+  ASSERT_GT(k, 0);
+  const json params = {{"n_samp", 30}, {"c_ucb", 0.5}};
+  const std::string id = create_run(server.port(), {{"continue", {{"run", old_id}, {"step", k}}}, {"method", "sliding-mcts"},
+                                                    {"params", params}, {"seed", 2}, {"faults", {{{"leg", 3}, {"step", k}}}}});
+  const json run = wait_run_end(server.port(), id);
+  ASSERT_EQ(run["status"], "finished");
+  EXPECT_EQ(run["plan"]["params"]["n_samp"], 30);
+  EXPECT_EQ(run["plan"]["params"]["c_ucb"], 0.5);
+  EXPECT_EQ(run["plan"]["params"]["preset"], "extended");
+  // The same as the command line's request with those params, the old states 0..k as its
+  // prefix and L3 breaking at k.
+  PlanRequest rq = reference_request(small_map(), "sliding-mcts", params, 2);
+  const Plan old_plan = io::plan_from_json(old["plan"]);
+  rq.prefix.assign(old_plan.states.begin(), old_plan.states.begin() + k + 1);
+  rq.faults.step[2] = k;
+  EXPECT_EQ(without_timing(run["plan"]), without_timing(io::plan_to_json(make_plan(rq))));
+  // Without params the continued run's are kept (the free gait's run had the defaults).
+  const std::string same = create_run(server.port(), {{"continue", {{"run", old_id}, {"step", k}}}, {"method", "sliding-mcts"}});
+  EXPECT_EQ(wait_run_end(server.port(), same)["plan"]["params"], old["plan"]["params"]);
+
+  auto refused = [&](const json& body, int status, const std::string& field) {
+    const Reply r = post(server.port(), "/api/runs", body);
+    EXPECT_EQ(r.status, status) << r.body;
+    EXPECT_EQ(r.field(), field) << r.body;
+  };
+  const json from = {{"run", old_id}, {"step", k}};
+  refused({{"continue", from}, {"params", {{"n_samp", 0}}}}, 400, "params.n_samp");
+  refused({{"continue", from}, {"params", {{"no_such", 1}}}}, 400, "params.no_such");
+  refused({{"continue", from}, {"params", {{"max_nodes", 3000000}}}}, 400, "params.max_nodes");
+  refused({{"continue", from}, {"params", 3}}, 400, "params");
+  refused({{"continue", from}, {"broken_legs", {2}}}, 400, "broken_legs");
+}
+
 TEST(HttpRuns, StepThenResumeGivesTheSamePlanAsARunToTheEnd) {
   TestServer server;
   const json params = {{"n_samp", 30}};
