@@ -115,3 +115,41 @@ export function captionCommit(ev, state) {
 export function captionCommitRange(first, last, state) {
   return `<b>Commit.</b> Steps ${first}-${last} are fixed in the plan (the path down the tree; the last one: step ${f2(state.step)} m, margin ${f2(state.margin)} m).`;
 }
+
+// Fast-MCTS's decision in one iteration (docs/model.md §8.6), as the teaching panel shows
+// it: the search backtracked from the master branch's far end E (reach B, the best so far)
+// to node X, the nearest node on it not yet expanded; X gets all its new children, each
+// rolled out to the goal or until stuck (its reach: where its rollout ended; a child that
+// is already stuck or at the step cap is not rolled out and reaches its own advance). The
+// farthest child (the first of equals) becomes the master branch when its reach beats B.
+// Built from the expand event and the tree before the iteration's master_branch event.
+// `reach`: the last master_branch event's reach (m), null before the first.
+export function fastIteration(ev, tree, reach) {
+  const mb = tree.masterBranch;
+  const end = mb.length ? mb[mb.length - 1] : tree.root;
+  const adv = (id) => (tree.has(id) ? tree.advance[id] : NaN);
+  return {
+    node: ev.node, farEnd: end, best: reach !== null && reach !== undefined ? reach : adv(end),
+    levelsUp: tree.has(end) && tree.has(ev.node) ? tree.depth[end] - tree.depth[ev.node] : NaN,
+    children: (ev.children || []).map((id) => ({
+      id, support: tree.has(id) ? tree.node(id).support : '', advance: adv(id), reach: adv(id), steps: 0, rolled: false,
+    })),
+    master: null,
+    phase: 'expand',  // then 'rollout' (a rollout came), 'done' (the iteration ended)
+  };
+}
+export function fastRollout(f, ev) {
+  const c = f.children.find((r) => r.id === ev.node);
+  if (!c) return;
+  f.phase = 'rollout';
+  c.rolled = true;
+  c.reach = ev.advance;
+  c.steps = Math.max(0, (ev.points || []).length - 1);
+}
+// The farthest child (the first of equals, as the search takes it) and whether it becomes
+// the master branch (its reach beats the best so far).
+export function fastChoice(f) {
+  let best = null;
+  for (const c of f.children) if (best === null || c.reach > best.reach) best = c;
+  return { chosen: best, replaces: !!best && best.reach > f.best };
+}

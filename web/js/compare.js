@@ -59,21 +59,31 @@ export class Compare {
     };
     await Promise.all(Array.from({ length: Math.min(MAX_PARALLEL - 1, this.entries.length) }, launch));
   }
+  // One compared run, every wait bounded: a free run slot at most SLOT_WAIT_MS, each
+  // request REQUEST_MS, the run's end its time limit (the server's cap when none is set)
+  // plus END_SLACK_MS; past any of them the entry says so and the run is cancelled.
   async runOne(e, gen) {
     try {
       const body = this.ctx.body(e.method);
       let r;
-      for (let tries = 0; ; tries++) {
-        try { r = await api.createRun({ ...body, mode: 'run' }); break; } catch (err) {
-          if (err.status === 429 && tries < 120) { await sleep(500); continue; }
-          throw err;
+      for (const t0 = Date.now(); ;) {
+        try { r = await bounded(api.createRun({ ...body, mode: 'run' }), 'starting the run'); break; } catch (err) {
+          if (err.status !== 429) throw err;
+          if (Date.now() - t0 > SLOT_WAIT_MS) throw new Error(`no free run slot within ${SLOT_WAIT_MS / 1000} s (${err.message})`);
+          await sleep(500);
         }
       }
       e.id = r.id; e.status = 'running';
       this.render();
+      const limit = (body.params && body.params.time_limit_s) || SERVER_TIME_CAP_S;
+      const deadline = Date.now() + limit * 1000 + END_SLACK_MS;
       while (gen === this.generation) {
         await sleep(300);
-        const s = await api.run(e.id);
+        if (Date.now() > deadline) {
+          api.cancel(e.id).catch(() => {});
+          throw new Error(`no result within ${Math.round((limit * 1000 + END_SLACK_MS) / 1000)} s (its time limit is ${limit} s): cancelled`);
+        }
+        const s = await bounded(api.run(e.id), `the state of run ${e.id}`);
         e.progress = s.progress;
         if (s.status !== 'running' && s.status !== 'paused') {
           e.status = s.status; e.result = s.result; e.plan = s.plan; e.done = true;
@@ -213,3 +223,13 @@ export function summary(r) {
   return `${r.status}: advance ${r.advance.toFixed(3)} m in ${r.steps} steps (${r.avg_step_length.toFixed(3)} m/step), margin ${r.mean_margin.toFixed(3)} m\n${r.planning_time_s.toFixed(3)} s (${r.time_per_step_ms.toFixed(2)} ms/step), ${r.nodes} nodes, ${r.rollouts} rollouts`;
 }
 const sleep = (ms) => new Promise((res) => setTimeout(res, ms));
+const SLOT_WAIT_MS = 60000;      // waiting for one of the server's run slots (429)
+const REQUEST_MS = 30000;        // one request
+const SERVER_TIME_CAP_S = 300;   // the server's planning-time cap (docs/api.md Limits)
+const END_SLACK_MS = 30000;      // beyond the time limit: the iteration in progress, the plan's fetch
+// A request that has not answered within REQUEST_MS is an error naming what it was for.
+function bounded(promise, what) {
+  let timer;
+  const late = new Promise((_, rej) => { timer = setTimeout(() => rej(new Error(`no answer for ${what} within ${REQUEST_MS / 1000} s`)), REQUEST_MS); });
+  return Promise.race([promise, late]).finally(() => clearTimeout(timer));
+}

@@ -55,6 +55,7 @@ export class RunController {
     this.captions = [];
     this.teach = null;
     this.commitRun = null;
+    this.masterReach = null;  // Fast-MCTS: the master branch's reach (m), from its events
     this.searchResets = 0;  // standard MCTS: fresh searches begun after a commit
     this.plan = null;
     this.error = null;
@@ -75,7 +76,8 @@ export class RunController {
   // Shows an existing run (e.g. one of a comparison) through its event stream: the
   // snapshot brings its tree (while the server holds it) and states, and an ended run's
   // plan is fetched after it. Returns true when the run exists.
-  async open(id, method) {
+  // `known`: what the page knows of the run besides the server ({continued, request}).
+  async open(id, method, known = {}) {
     this.reset();
     this.busy = true;
     this.hooks.changed();
@@ -83,7 +85,7 @@ export class RunController {
       const r = await api.run(id);
       this.params = r.params || {};
       this.method = method || r.method;
-      this.run = { id, mode: r.mode, method: r.method, status: r.status, progress: r.progress, result: r.result, seed: r.seed };
+      this.run = { id, mode: r.mode, method: r.method, status: r.status, progress: r.progress, result: r.result, seed: r.seed, continued: known.continued || null, request: known.request };
       this.brokenAtStart = r.broken_legs || [];
       this.setStatus(this.mapStatus(r.status));
       this.stream = followRun(id, { onEvents: (evs) => this.onEvents(evs), onError: () => this.streamLost() });
@@ -111,7 +113,11 @@ export class RunController {
     this.busy = true;
     try {
       const r = await api.createRun(body);
-      this.run = { id: r.id, mode: r.mode || body.mode, method: body.method, status: r.status, progress: null, result: null, seed: body.seed };
+      // continued: where a continued run ("replan from here") starts, for the URL
+      const continued = body.continue ? { run: body.continue.run, step: body.continue.step, faults: (body.faults || []).map((f) => ({ ...f })) } : null;
+      // request: what the run was asked for (the URL of the run shown: urlsync.saveRun)
+      const request = { method: body.method, seed: body.seed, params: { ...(body.params || {}) }, broken: (body.broken_legs || []).slice() };
+      this.run = { id: r.id, mode: r.mode || body.mode, method: body.method, status: r.status, progress: null, result: null, seed: body.seed, continued, request };
       this.stream = followRun(r.id, { onEvents: (evs) => this.onEvents(evs), onError: () => this.streamLost() });
       // a step-mode run waits for its snapshot, so the first step's events stream one by one
       if (body.mode === 'step') await Promise.race([this.stream.ready, new Promise((res) => setTimeout(res, 3000))]);
@@ -299,7 +305,10 @@ export class RunController {
         break;
       case 'expand':
         this.highlights.expanded = ev.node;
-        if (m.startsWith('fast')) this.highlights = { expanded: ev.node };
+        if (m.startsWith('fast')) {
+          this.highlights = { expanded: ev.node };
+          this.teach = { fast: cap.fastIteration(ev, t, this.masterReach) };
+        }
         this.captions.push(cap.captionExpand(ev, t, m));
         if (this.teach) this.teach.expanded = ev.node;
         this.hooks.phase('expand');
@@ -307,7 +316,8 @@ export class RunController {
       case 'rollout':
         this.rolloutGroup.push(ev);
         this.highlights.rollout = ev.node;
-        if (this.teach) this.teach.rollout = { node: ev.node, advance: ev.advance, steps: Math.max(0, (ev.points || []).length - 1) };
+        if (this.teach && this.teach.fast) cap.fastRollout(this.teach.fast, ev);
+        else if (this.teach) this.teach.rollout = { node: ev.node, advance: ev.advance, steps: Math.max(0, (ev.points || []).length - 1) };
         this.hooks.rollout(ev, this.rolloutGroup.length === 1);
         this.hooks.phase('rollout');
         break;
@@ -322,6 +332,8 @@ export class RunController {
       }
       case 'master_branch':
         this.finishRolloutGroup();
+        if (this.teach && this.teach.fast) this.teach.fast.master = { path: (ev.path || []).slice(), reach: ev.reach };
+        this.masterReach = ev.reach;
         t.masterBranch = (ev.path || []).slice();
         t.version++;
         this.captions.push(cap.captionMaster(ev));
@@ -359,6 +371,7 @@ export class RunController {
         break;
       case 'iteration':
         this.iterations = ev.iteration;
+        if (this.teach && this.teach.fast && this.teach.fast.phase !== 'done') { this.teach.fast.phase = 'done'; this.hooks.teach(); }
         this.finishRolloutGroup();
         this.oldValues.clear();
         if (!m || !this.hooks.isSearch(m)) {

@@ -70,27 +70,55 @@ export function installRunPanel(ctx) {
   }
 
   // "Break & replan from here": leg breaks at step k of the ended run's plan; a new run
-  // continues that plan from state k with the selected method (POST /api/runs continue).
+  // continues that plan from state k with the page's method, seed and parameters as they
+  // are now (POST /api/runs continue). It is a new history entry: Back shows the run it
+  // continues. A refused replan shows the old run again.
   async function replanFrom(k, leg) {
     if (run.busy || run.active || !run.plan || !run.run) return false;
+    const from = run.run;
+    ctx.url.saveRun();  // the entry Back returns to: the old run at step k
+    const ok = await startContinued({ run: from.id, step: k, faults: [{ leg, step: k }] }, { push: true, brokenAtStart: run.plan.broken_legs || [] });
+    if (!ok && run.error && run.error.status !== 404) {
+      const err = run.error;
+      app.pendingStep = k;
+      if (await run.open(from.id, from.method, { continued: from.continued, request: from.request })) run.error = err;
+      updateRunUi();
+      ctx.url.save();
+    }
+    return ok;
+  }
+
+  // Continues state c.step of ended run c.run with the faults c.faults (each {leg, step}),
+  // with the page's method, seed and parameters (sent always, so the server uses these and
+  // not the old run's). `step`: the step to show once the plan is in (default c.step);
+  // `push`: the URL becomes a new history entry. Returns true when the run was created.
+  async function startContinued(c, { push = false, step, brokenAtStart = [] } = {}) {
+    if (!/^\d+$/.test($('#seed').value)) { toast('Seed: a whole number >= 0.', 'error'); return false; }
     const p = methods.problem();
     if (p) { toast(p, 'error'); return false; }
-    const from = run.run;
-    const body = { continue: { run: from.id, step: k }, faults: [{ leg, step: k }], method: methods.method, seed: seedValue(), mode: 'run' };
-    const params = methods.requestParams(methods.method);
-    if (Object.keys(params).length) toast('Replan keeps the continued run\'s parameters; the panel\'s changes apply to new runs.', 'info', 4000);
+    const body = {
+      continue: { run: c.run, step: c.step }, faults: c.faults, method: methods.method, seed: seedValue(), mode: 'run',
+      params: methods.requestParams(methods.method),
+    };
     app.ghosts = [];
     app.selectedNode = NONE;
-    app.pendingStep = k;  // show state k once the new plan is in
+    app.pendingStep = step !== undefined && step !== null ? step : c.step;  // shown once the new plan is in
     app.followLive = false;
-    const brokenAtStart = run.plan.broken_legs || [];
     player.clear();
     ctx.search.clearNode();
     run.brokenAtStart = brokenAtStart;
     const ok = await run.start(body);
-    if (ok) run.brokenAtStart = brokenAtStart;
+    if (!ok) {
+      app.pendingStep = undefined;
+      if (run.error && run.error.status === 404) {
+        // the continued run is gone (the server keeps the newest ended runs on disk)
+        const msg = `Run ${c.run} is not on the server any more, so its continuation from step ${c.step} cannot be shown (the server keeps the newest 200 ended runs; ${run.error.message}). Run plans this map from the start.`;
+        run.error = { status: 404, code: run.error.code, message: msg };
+        showError(run.error);
+      }
+    }
     updateRunUi();
-    ctx.url.save();
+    if (ok) ctx.url.save(push);
     return ok;
   }
 
@@ -266,5 +294,5 @@ export function installRunPanel(ctx) {
     $('#export-image').addEventListener('click', exportImage);
   }
 
-  return { runBody, seedValue, startRun, replanFrom, onRun, onStep, clearRunView, showError, addGhost, onLiveStates, onFinished, openRun, update: updateRunUi, bind };
+  return { runBody, seedValue, startRun, replanFrom, startContinued, onRun, onStep, clearRunView, showError, addGhost, onLiveStates, onFinished, openRun, update: updateRunUi, bind };
 }

@@ -4,6 +4,7 @@
 import { api } from './api.js';
 import { $, $$, fmt, fmtCount, setText, setHtml, setDisabled } from './ui.js';
 import { NONE } from './tree.js';
+import { fastChoice } from './caption.js';
 
 const f3 = (v) => (Number.isFinite(v) ? v.toFixed(3) : '∞');
 const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c]));
@@ -68,10 +69,11 @@ export function installSearchPanel(ctx) {
   function renderTeach() {
     const box = $('#teach');
     const t = run.teach;
-    if (!t || (!t.select && !t.backup && !t.rollout)) { box.hidden = true; box.innerHTML = ''; return; }
+    if (!t || (!t.select && !t.backup && !t.rollout && !t.fast)) { box.hidden = true; box.innerHTML = ''; return; }
     box.hidden = false;
     const parts = [];
     const method = run.method || '';
+    if (t.fast) parts.push(fastTable(t.fast, method));
     if (t.select) parts.push(selectTable(t.select, method));
     if (method === 'sliding-mcts' && t.backup && t.backup.terms) parts.push(jTerms(t));
     if (method === 'mcts' && (t.rollout || t.backup)) parts.push(passRule(t));
@@ -108,6 +110,35 @@ export function installSearchPanel(ctx) {
       + chips
       + `<table class="teach-table"><tr><th>child</th><th>n</th><th>${meanName}</th><th>C·√(2 ln N/n)</th><th>UCB</th></tr>${body}</table>`
       + (more > 0 ? `<div class="teach-more">… ${more} more children</div>` : '');
+  }
+
+  // Fast-MCTS (docs/model.md §8.6): the node the search backtracked to, its new children
+  // with where their rollouts ended (reach), the farthest, and whether it beats the master
+  // branch's reach B (then its rollout becomes the master branch).
+  function fastTable(f, method) {
+    const policy = method === 'fast-mcts-expert' ? 'expert (free gait)' : 'random';
+    const where = f.node === f.farEnd
+      ? `node <b>${f.node}</b>, the master branch's far end`
+      : `node <b>${f.node}</b>, ${f.levelsUp} level${f.levelsUp === 1 ? '' : 's'} up from the master branch's far end (node ${f.farEnd}), the nearest node on it not yet expanded`;
+    const head = `<div class="teach-h">Backtrack to ${where}. Best so far: B = <b data-best="${f.best}">${f3(f.best)}</b> m (the master branch's reach). `
+      + `Expand all: ${f.children.length} new child${f.children.length === 1 ? '' : 'ren'}, each rolled out (${policy}) to the goal or until stuck; reach = where the rollout ended.</div>`;
+    if (!f.children.length) return head + `<div class="teach-h">Node ${f.node} has no new child: nothing to roll out.</div>`;
+    const { chosen, replaces } = fastChoice(f);
+    const pending = f.phase === 'expand';  // the rollouts have not come yet
+    const rows = f.children.map((c, k) => ({ ...c, k })).sort((a, b) => (b.reach - a.reach) || (a.k - b.k));
+    let shown = rows.slice(0, MAX_ROWS);
+    const more = rows.length - shown.length;
+    const body = shown.map((c) => `<tr class="${c === rows[0] && !pending ? 'chosen' : ''}" data-node="${c.id}" data-reach="${c.reach}">`
+      + `<td>${c === rows[0] && !pending ? '▶ ' : ''}${c.id}</td><td>${c.support}</td>`
+      + `<td>${c.rolled ? c.steps : 'none'}</td><td>${f3(c.reach)}</td><td>${f3(c.reach - f.best)}</td></tr>`).join('');
+    let verdict;
+    if (pending) verdict = 'Rollouts to come.';
+    else if (replaces) verdict = `Farthest: node <b>${chosen.id}</b> at ${f3(chosen.reach)} m &gt; B = ${f3(f.best)} m: its rollout's ${chosen.steps} state${chosen.steps === 1 ? '' : 's'} join the tree as a chain, the new <span class="master">master branch</span>${f.master ? ` (${Math.max(0, f.master.path.length - 1)} transitions, reach ${f3(f.master.reach)} m)` : ''}. The next iteration backtracks from its far end.`;
+    else verdict = `Farthest: node <b>${chosen.id}</b> at ${f3(chosen.reach)} m, not beyond B = ${f3(f.best)} m: the master branch stays; the next iteration backtracks further up it.`;
+    return head
+      + `<table class="teach-table fast-table"><tr><th>child</th><th>support</th><th>rollout steps</th><th>reach m</th><th>reach − B</th></tr>${body}</table>`
+      + (more > 0 ? `<div class="teach-more">… ${more} more children (nearer)</div>` : '')
+      + `<div class="teach-h" data-verdict="${pending ? 'pending' : replaces ? 'replaces' : 'stays'}">${verdict}</div>`;
   }
 
   function jTerms(t) {

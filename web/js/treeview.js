@@ -71,7 +71,7 @@ export class TreeView {
   // colours can wait as long. Pan, zoom, hover and clicks call invalidate() and redraw at
   // the next frame.
   invalidateData() {
-    if (this.store.count <= BIG || this.forceLayout) { this.invalidate(); return; }
+    if (this.store.count <= BIG) { this.invalidate(); return; }
     const wait = this.cadence() - (performance.now() - (this.drawnAt || 0));
     if (wait <= 0) { this.invalidate(); return; }
     if (!this.dataTimer) this.dataTimer = setTimeout(() => { this.dataTimer = null; this.invalidate(); }, wait);
@@ -92,7 +92,7 @@ export class TreeView {
     const sameTop = this.lay && this.lay.top === top && this.layScope === this.scope;
     // a sliced layout in progress: advance it for a few ms per frame, show it when done
     if (this.job) {
-      if (!sameTop || this.forceLayout) this.job = null; // superseded: lay out at once below
+      if (!sameTop) this.job = null; // superseded: lay out at once below
       else if (this.job.step(SLICE_MS)) { this.adopt(this.job.result, this.jobKey); this.job = null; }
       else this.invalidate();
     }
@@ -103,7 +103,7 @@ export class TreeView {
       // changes redraw at once.
       const now = performance.now();
       const every = this.cadence();
-      const big = sameTop && this.store.count > BIG && !this.forceLayout;
+      const big = sameTop && this.store.count > BIG;
       if (big && now - (this.layAt || 0) < every) {
         if (!this.relayTimer) this.relayTimer = setTimeout(() => { this.relayTimer = null; this.invalidate(); }, every + 10 - (now - (this.layAt || 0)));
       } else if (big) {
@@ -270,6 +270,7 @@ export class TreeView {
 
   drawEmpty() {
     const ctx = this.ctx;
+    this.placed = [];
     ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
     ctx.fillStyle = '#8a94a3'; ctx.font = '12px "DejaVu Sans", sans-serif'; ctx.textAlign = 'center';
     ctx.fillText(this.emptyText || 'No search tree yet: run or step a search method.', this.w / 2, this.h / 2);
@@ -293,15 +294,11 @@ export class TreeView {
       ctx.beginPath(); ctx.arc(x, y, this.radius(id) + extra * d, 0, Math.PI * 2);
       ctx.strokeStyle = colour; ctx.lineWidth = width * d; ctx.stroke();
     };
-    const label = (id, text, colour, dy = -8) => {
+    // Labels are collected, then placed (placeLabels) so that none covers another.
+    const labels = [];
+    const label = (id, text, colour, dy = -8, priority = 1) => {
       if (!s.has(id) || L.scope[id] !== 1) return;
-      const [x, y] = P(id);
-      ctx.font = `${10 * d}px "DejaVu Sans", sans-serif`;
-      const w = ctx.measureText(text).width + 6 * d;
-      const lx = Math.max(2 * d, Math.min(x + 5 * d, this.canvas.width - w - 2 * d));
-      ctx.fillStyle = 'rgba(255,255,255,0.9)';
-      ctx.fillRect(lx, y + dy * d - 10 * d, w, 13 * d);
-      ctx.fillStyle = colour; ctx.fillText(text, lx + 3 * d, y + dy * d);
+      labels.push({ id, text, colour, dy, priority });
     };
     // committed path (tree root to the search root)
     if (this.scope === 'all' && s.has(s.root) && s.root !== s.treeRoot) polyline(s.pathFromRoot(s.root), '#263238', 2.5);
@@ -344,7 +341,38 @@ export class TreeView {
     }
     if (this.hover !== NONE && s.has(this.hover) && L.scope[this.hover] === 1) {
       const n = s.node(this.hover);
-      label(this.hover, `#${n.id}  n=${n.visits}  v=${fmt(n.value)}  d=${n.depth}  ${n.support}`, '#111', -12);
+      label(this.hover, `#${n.id}  n=${n.visits}  v=${fmt(n.value)}  d=${n.depth}  ${n.support}`, '#111', -12, 0);
+    }
+    this.placeLabels(labels);
+  }
+
+  // Draws the labels without overlap: the hovered node's first, then the phase labels in
+  // path order. Each tries its place beside its node, then above and below it; a label
+  // with no free place is left out (hovering its node shows that node's numbers).
+  // this.placed: the drawn labels' rectangles in CSS px of the canvas (the test hook's).
+  placeLabels(labels) {
+    const ctx = this.ctx, d = this.dpr, W = this.canvas.width, H = this.canvas.height;
+    ctx.font = `${10 * d}px "DejaVu Sans", sans-serif`;
+    const boxes = [];
+    const free = (b) => boxes.every((o) => b.x + b.w <= o.x || o.x + o.w <= b.x || b.y + b.h <= o.y || o.y + o.h <= b.y);
+    const order = labels.map((l, k) => [l, k]).sort((a, b) => a[0].priority - b[0].priority || a[1] - b[1]).map((p) => p[0]);
+    this.placed = [];
+    for (const l of order) {
+      const x = this.px(l.id), y = this.py(l.id);
+      const w = ctx.measureText(l.text).width + 6 * d, h = 13 * d;
+      const lx = Math.max(2 * d, Math.min(x + 5 * d, W - w - 2 * d));
+      let box = null;
+      for (const dy of [l.dy, l.dy - 14, l.dy + 14, l.dy - 28, l.dy + 28]) {
+        const top = Math.max(0, Math.min(H - h, y + dy * d - 10 * d));
+        const b = { x: lx, y: top, w, h };
+        if (free(b)) { box = b; break; }
+      }
+      if (!box) continue;
+      boxes.push(box);
+      ctx.fillStyle = 'rgba(255,255,255,0.9)';
+      ctx.fillRect(box.x, box.y, box.w, box.h);
+      ctx.fillStyle = l.colour; ctx.fillText(l.text, box.x + 3 * d, box.y + 10 * d);
+      this.placed.push({ id: l.id, text: l.text, x: box.x / d, y: box.y / d, w: box.w / d, h: box.h / d });
     }
   }
 

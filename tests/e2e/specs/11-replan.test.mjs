@@ -3,10 +3,12 @@
 // are the old run's (compared against the API), the gait chart keeps the old columns up to
 // k and shows the leg red once it is lifted after k, never swinging or landing again; the
 // playback stands at step k. Then the user changes their mind: back to an earlier step,
-// another leg, another method (a search).
+// another leg, another method (a search). Every search method and the free gait replan
+// with the parameters the page shows at the time; the URL describes the continued run, so
+// Back, Forward and a reload show the same plans.
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, closeBrowser, state, waitState, api } from '../lib/harness.mjs';
+import { openApp, closeBrowser, state, waitState, api, VIEWPORTS } from '../lib/harness.mjs';
 
 after(closeBrowser);
 
@@ -20,7 +22,25 @@ async function goToStep(page, k) {
 async function breakAndReplan(page, leg, oldId) {
   await page.selectOption('#replan-leg', String(leg));
   await page.getByTestId('replan').click();
-  return waitState(page, (s, id) => s.run && s.run.id !== id && s.status === 'finished' && s.run.result, oldId, 90000);
+  return waitState(page, (s, id) => s.run && s.run.id !== id && s.status === 'finished' && s.run.result && s.playback.steps > 0, oldId, 90000);
+}
+
+// After a history move or a reload: a new run (planned again) has ended and is shown.
+async function settled(page, oldId) {
+  return waitState(page, (s, id) => s.ready && s.run && s.run.id !== id && s.status === 'finished' && s.run.result && s.playback.steps > 0 && !s.phasesPending, oldId, 90000);
+}
+const planOf = async (s) => (await api('GET', `/api/runs/${s.run.id}`)).body.plan;
+const hashOf = (s) => new URLSearchParams(s.hash.slice(1));
+
+// Sets a parameter in the method panel as a user types it.
+async function setParam(page, name, value) {
+  await page.fill(`#param-${name}`, String(value));
+}
+
+// k: the first step >= 3 where leg `leg` stands and the plan goes on after it.
+function standingStep(plan, leg, from = 3) {
+  for (let i = from; i < plan.states.length - 1; i++) if (plan.states[i].contact[leg - 1]) return i;
+  return -1;
 }
 
 function checkContinued(oldPlan, newPlan, k, leg, s) {
@@ -70,6 +90,175 @@ test('break a leg at the current step and replan from there, twice', async () =>
     assert.equal(third.method, 'sliding-mcts');
     assert.deepEqual(third.faults, [{ leg: 1, step: 2 }]);
     assert.deepEqual(errors, []);
+  } finally {
+    await app.close();
+  }
+});
+
+test('every search method and the free gait replan from a mid-walk step with the page\'s parameters', async () => {
+  const app = await openApp('map=flat&method=free-gait&seed=1');
+  try {
+    const { page, errors } = app;
+    await page.getByTestId('run-button').click();
+    let s0 = await waitState(page, (s) => s.status === 'finished' && s.run && s.run.result && s.playback.steps > 0, null, 60000);
+    const first = await planOf(s0);
+    const k = standingStep(first, 3);
+    assert.ok(k > 0, 'L3 stands at a step >= 3 before the end');
+    // each method with small parameters of its own, typed into the panel before the replan:
+    // the continued run must plan with these, not with the free gait run's defaults
+    const cases = [
+      ['free-gait', {}],
+      ['sliding-mcts', { n_samp: 200, c_ucb: 0.4 }],
+      ['fast-mcts-random', { max_nodes: 50000 }],
+      ['fast-mcts-expert', { max_nodes: 50000 }],
+      ['mcts', { n_iter: 60, sh: 0.5 }],
+    ];
+    for (const [method, params] of cases) {
+      await page.selectOption('#method-select', method);
+      for (const [name, v] of Object.entries(params)) await setParam(page, name, v);
+      await goToStep(page, k);
+      const s1 = await breakAndReplan(page, 3, s0.run.id);
+      const plan = await planOf(s1);
+      checkContinued(first, plan, k, 3, s1);
+      assert.equal(plan.method, method);
+      for (const [name, v] of Object.entries(params)) assert.equal(plan.params[name], v, `${method}: params.${name} as typed`);
+      assert.equal(plan.params.preset, 'extended');
+      // the URL names the continued run, the step and the fault
+      const h = hashOf(s1);
+      assert.equal(h.get('continue'), `${s0.run.id}@${k}`, s1.hash);
+      assert.equal(h.get('faults'), `3@${k}`);
+      assert.equal(h.get('method'), method);
+      // Back: the run it continued (planned again from the start: the same plan), at step k
+      await page.evaluate(() => history.back());
+      s0 = await settled(page, s1.run.id);
+      assert.equal(hashOf(s0).get('continue'), null, s0.hash);
+      assert.deepEqual((await planOf(s0)).states, first.states);
+      assert.equal(s0.playback.step, k);
+      assert.equal(s0.method, 'free-gait');
+      // the panel shows the original run's settings again: no parameters typed
+      assert.deepEqual(await page.evaluate(() => [...document.querySelectorAll('#params input')].filter((i) => i.value !== '').map((i) => i.id)), []);
+    }
+    assert.deepEqual(errors, []);
+  } finally {
+    await app.close();
+  }
+});
+
+test('a session at 800 px: replan twice, Back, reload, change of mind; Forward', async () => {
+  const app = await openApp('map=flat&method=free-gait&seed=1', { viewport: VIEWPORTS.narrow });
+  try {
+    const { page, errors } = app;
+    await page.getByTestId('run-button').click();
+    const s0 = await waitState(page, (s) => s.status === 'finished' && s.run && s.run.result && s.playback.steps > 0, null, 60000);
+    const first = await planOf(s0);
+    const k1 = standingStep(first, 3);
+    await page.selectOption('#method-select', 'sliding-mcts');
+    await setParam(page, 'n_samp', 150);
+    await goToStep(page, k1);
+    const sA = await breakAndReplan(page, 3, s0.run.id);
+    const planA = await planOf(sA);
+    checkContinued(first, planA, k1, 3, sA);
+    // the second fault: L6 (L3's opposite), at a later step of the continued plan where it stands
+    const k2 = standingStep(planA, 6, k1 + 1);
+    assert.ok(k2 > k1, `L6 stands after step ${k1} of the continued plan`);
+    await goToStep(page, k2);
+    const sB = await breakAndReplan(page, 6, sA.run.id);
+    const planB = await planOf(sB);
+    checkContinued(planA, planB, k2, 6, sB);
+    assert.deepEqual(planB.faults, [{ leg: 3, step: k1 }, { leg: 6, step: k2 }]);
+    assert.equal(hashOf(sB).get('continue'), `${sA.run.id}@${k2}`);
+
+    // Back: the first continuation again (continued from the first run once more), with
+    // the settings it was planned with
+    await page.evaluate(() => history.back());
+    const sA2 = await settled(page, sB.run.id);
+    assert.equal(hashOf(sA2).get('continue'), `${s0.run.id}@${k1}`, sA2.hash);
+    const planA2 = await planOf(sA2);
+    assert.deepEqual(planA2.states, planA.states, 'Back shows the same continued plan');
+    assert.deepEqual(sA2.gait, sA.gait);
+    assert.equal(sA2.playback.step, k2, 'at the step it was left at (where the second replan began)');
+
+    // reload: the link alone gives that plan again
+    const hash = sA2.hash;
+    await page.reload();
+    const sR = await settled(page, sA2.run.id);
+    assert.equal(sR.hash, hash);
+    assert.deepEqual((await planOf(sR)).states, planA.states, 'a reload shows the same continued plan');
+    assert.deepEqual(sR.gait, sA.gait);
+    assert.equal(sR.method, 'sliding-mcts');
+    assert.equal(await page.inputValue('#param-n_samp'), '150');
+
+    // change of mind: from step 2 of this plan, L1 instead, with the free gait (L3's later
+    // fault is dropped), as a new history entry
+    await page.selectOption('#method-select', 'free-gait');
+    await goToStep(page, 2);
+    const sC = await breakAndReplan(page, 1, sR.run.id);
+    const planC = await planOf(sC);
+    checkContinued(planA, planC, 2, 1, sC);
+    assert.deepEqual(planC.faults, [{ leg: 1, step: 2 }]);
+    assert.equal(planC.method, 'free-gait');
+    // Back twice: the reloaded continuation, then the run from the start (no fault at all)
+    await page.evaluate(() => history.back());
+    const sBack = await settled(page, sC.run.id);
+    assert.deepEqual((await planOf(sBack)).states, planA.states);
+    assert.equal(sBack.playback.step, 2);
+    assert.equal(sBack.method, 'sliding-mcts');
+    await page.evaluate(() => history.back());
+    const sStart = await settled(page, sBack.run.id);
+    const planStart = await planOf(sStart);
+    assert.deepEqual(planStart.states, first.states);
+    assert.deepEqual(planStart.faults, []);
+    assert.equal(sStart.playback.step, k1);
+    // Forward: the continuation again
+    await page.evaluate(() => history.forward());
+    const sF = await settled(page, sStart.run.id);
+    assert.deepEqual((await planOf(sF)).states.slice(0, k1 + 1), first.states.slice(0, k1 + 1));
+    assert.equal(hashOf(sF).get('faults'), `3@${k1}`);
+    assert.deepEqual(errors, []);
+  } finally {
+    await app.close();
+  }
+});
+
+test('a link to a continued run the server no longer has says so', async () => {
+  const app = await openApp('map=flat&method=free-gait&seed=1&continue=r00000000000000ff@3&faults=3@3&step=3', { allowErrors: [/404/] });
+  try {
+    const { page } = app;
+    const s = await waitState(page, (s) => s.ready && s.status === 'error', null, 20000);
+    assert.equal(s.playback.steps, 0, 'no plan is shown');
+    const text = await page.textContent('#metrics');
+    assert.match(text, /Run r00000000000000ff is not on the server any more/);
+    assert.match(text, /from step 3/);
+    // the link stays as it was (so the user sees what was asked for)
+    assert.equal(hashOf(s).get('continue'), 'r00000000000000ff@3');
+    // a malformed one is named, never guessed
+    await page.evaluate(() => { location.hash = '#map=flat&method=free-gait&continue=nonsense'; });
+    await waitState(page, () => /continue=nonsense is not <run id>@<step>/.test(document.querySelector('#toast').textContent), null, 10000);
+  } finally {
+    await app.close();
+  }
+});
+
+test('a refused replan (the leg is already broken there) shows the old run again', async () => {
+  const app = await openApp('map=flat&method=free-gait&seed=1', { allowErrors: [/400/] });
+  try {
+    const { page } = app;
+    await page.getByTestId('run-button').click();
+    const s0 = await waitState(page, (s) => s.status === 'finished' && s.run && s.run.result && s.playback.steps > 0, null, 60000);
+    const first = await planOf(s0);
+    const k = standingStep(first, 3);
+    await goToStep(page, k);
+    const s1 = await breakAndReplan(page, 3, s0.run.id);
+    const continued = await planOf(s1);
+    // L3 again, one step later: broken since k, so the server refuses naming faults
+    await goToStep(page, k + 1);
+    await page.selectOption('#replan-leg', '3');
+    await page.getByTestId('replan').click();
+    await waitState(page, () => /L3 is already broken/.test(document.querySelector('#toast').textContent), null, 20000);
+    const s2 = await waitState(page, (s, id) => s.run && s.run.id === id && s.status === 'finished' && s.playback.steps > 0, s1.run.id, 20000);
+    assert.equal(s2.playback.step, k + 1);
+    assert.equal(s2.committedSteps, continued.states.length - 1);
+    assert.equal(hashOf(s2).get('continue'), `${s0.run.id}@${k}`, 'the address is the continued run\'s still');
   } finally {
     await app.close();
   }
