@@ -3,7 +3,9 @@
 //   build/hexplan serve --port 8123 &  HEXPLAN_URL=http://127.0.0.1:8123 node tests/e2e/bench/tree-stream.mjs
 // It starts the run from the page (Run), records every requestAnimationFrame interval in the
 // page until the tree holds NODES nodes, cancels, and prints the median, 95th and 99th
-// percentile and worst frame interval and how many frames took over 50 ms.
+// percentile and worst frame interval and how many frames took over 50 ms. The frame
+// counter is its own, installed with page.evaluate: the shipped page holds no measuring
+// code (it reads the node count from the read-only window.hexplan.state).
 import { openApp, closeBrowser, waitState } from '../lib/harness.mjs';
 
 const NODES = Number(process.env.NODES || 100000);

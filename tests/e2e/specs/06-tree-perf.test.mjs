@@ -1,31 +1,35 @@
-// The tree view with 100,000 nodes on a synthetic MCTS-shaped tree built through the same
-// store the event stream fills: the layout accounts for every node (shown or folded into a
-// wide fan's count), and picking still works. Timing is not asserted here: frame times are
-// measured by tests/e2e/bench/tree-stream.mjs (a benchmark, not a test).
+// The tree view at scale, fed the way a user feeds it: a real Sliding-MCTS run streams a
+// 100,000-node tree into the page (max_nodes 100000, n_samp 100000: the node cap stops the
+// run inside its first decision, so the whole tree hangs under the first search root, node
+// 0). The layout accounts for every node (shown, or folded into a wide fan's count), and
+// picking still works. Timing is not asserted here, and the page holds no measuring code:
+// frame times are measured by tests/e2e/bench/tree-stream.mjs (a benchmark, not a test).
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { openApp, closeBrowser } from '../lib/harness.mjs';
+import { openApp, closeBrowser, waitState } from '../lib/harness.mjs';
 
 after(closeBrowser);
 
-test('100,000-node tree: every node is laid out or folded, and a click picks one', async () => {
-  const app = await openApp();
+const CAP = 100000;
+
+test('a streamed 100,000-node tree: every node is laid out or folded, and a click picks one', async () => {
+  const app = await openApp(`map=random-300&method=sliding-mcts&seed=1&params=n_samp:100000,max_nodes:${CAP}`);
   try {
     const { page, errors } = app;
-    const r = await page.evaluate(() => window.hexplan.bench.tree(100000, 3));
-    console.log(`# tree bench (informative only): ${JSON.stringify(r)}`);
-    // 100,000 built + 10 batches of 100 grown
-    assert.equal(r.nodes, 101000);
-    const s = await page.evaluate(() => window.hexplan.state.tree);
-    // the whole synthetic tree hangs under node 0, the view's top: shown + folded = all
-    assert.equal(s.top, 0);
-    assert.equal(s.shown + s.folded, 101000);
-    assert.ok(s.folded > 0, 'the root\'s fan of thousands of children is folded');
+    await page.getByTestId('run-button').click();
+    // the run ends at the node cap: status budget with exactly CAP nodes (one new node per
+    // sample, and the cap is checked after each)
+    const s = await waitState(page, (s, n) => s.status === 'finished' && s.run && s.run.result && s.tree.nodes === n && s.tree.shown + s.tree.folded === n, CAP, 150000);
+    assert.equal(s.run.result.status, 'budget', s.run.result.reason);
+    assert.equal(s.run.result.nodes, CAP);
+    assert.equal(s.tree.root, 0, 'no slide within the first decision of 100,000 samples');
+    assert.equal(s.tree.top, 0);
+    assert.ok(s.tree.folded > 0, 'wide fans are folded');
     // picking a node still works at that size
     const box = await page.getByTestId('tree-view').boundingBox();
     const [x, y] = await page.evaluate(() => window.hexplan.treeNode(0));
     await page.mouse.click(box.x + x, box.y + y);
-    assert.equal((await page.evaluate(() => window.hexplan.state.tree.selected)), 0);
+    await waitState(page, (st) => st.tree.selected === 0, null, 5000);
     assert.deepEqual(errors, []);
   } finally {
     await app.close();
