@@ -126,19 +126,19 @@ export function installSearchPanel(ctx) {
     const { chosen, replaces } = fastChoice(f);
     const pending = f.phase === 'expand';  // the rollouts have not come yet
     const rows = f.children.map((c, k) => ({ ...c, k })).sort((a, b) => (b.reach - a.reach) || (a.k - b.k));
-    let shown = rows.slice(0, MAX_ROWS);
+    const shown = rows.slice(0, MAX_ROWS);
     const more = rows.length - shown.length;
-    const body = shown.map((c) => `<tr class="${c === rows[0] && !pending ? 'chosen' : ''}" data-node="${c.id}" data-reach="${c.reach}">`
-      + `<td>${c === rows[0] && !pending ? '▶ ' : ''}${c.id}</td><td>${c.support}</td>`
+    const body = shown.map((c) => `<tr class="${c.id === chosen.id && !pending ? 'chosen' : ''}" data-node="${c.id}" data-reach="${c.reach}">`
+      + `<td>${c.id === chosen.id && !pending ? '▶ ' : ''}${c.id}</td><td>${c.support}</td>`
       + `<td>${c.rolled ? c.steps : 'none'}</td><td>${f3(c.reach)}</td><td>${f3(c.reach - f.best)}</td></tr>`).join('');
     let verdict;
     if (pending) verdict = 'Rollouts to come.';
     else if (replaces) verdict = `Farthest: node <b>${chosen.id}</b> at ${f3(chosen.reach)} m &gt; B = ${f3(f.best)} m: its rollout's ${chosen.steps} state${chosen.steps === 1 ? '' : 's'} join the tree as a chain, the new <span class="master">master branch</span>${f.master ? ` (${Math.max(0, f.master.path.length - 1)} transitions, reach ${f3(f.master.reach)} m)` : ''}. The next iteration backtracks from its far end.`;
     else verdict = `Farthest: node <b>${chosen.id}</b> at ${f3(chosen.reach)} m, not beyond B = ${f3(f.best)} m: the master branch stays; the next iteration backtracks further up it.`;
     return head
+      + `<div class="teach-h" data-verdict="${pending ? 'pending' : replaces ? 'replaces' : 'stays'}">${verdict}</div>`
       + `<table class="teach-table fast-table"><tr><th>child</th><th>support</th><th>rollout steps</th><th>reach m</th><th>reach − B</th></tr>${body}</table>`
-      + (more > 0 ? `<div class="teach-more">… ${more} more children (nearer)</div>` : '')
-      + `<div class="teach-h" data-verdict="${pending ? 'pending' : replaces ? 'replaces' : 'stays'}">${verdict}</div>`;
+      + (more > 0 ? `<div class="teach-more">… ${more} more children (nearer)</div>` : '');
   }
 
   function jTerms(t) {
