@@ -41,3 +41,46 @@ test('a zoomed tree view follows the sliding root', async () => {
     await app.close();
   }
 });
+
+// The labels on the tree (each selected node's UCB term above it, its backup value below
+// it, the hovered node's numbers) are placed so that none covers another: before, a hovered
+// node on the selected path drew its numbers over its own UCB label.
+test('tree labels never overlap, the hovered node\'s included', async () => {
+  const app = await openApp('map=flat&method=sliding-mcts&seed=1');
+  try {
+    const { page, errors } = app;
+    await page.click('#step-1');
+    await waitState(page, (s) => s.run && s.run.mode === 'step' && s.status === 'paused', null, 20000);
+    // Step 100 until the selection goes at least two levels down (the root's untried
+    // actions are expanded first), at most 10 times
+    let s = null;
+    for (let k = 1; k <= 10 && !(s && s.teach && s.teach.select && s.teach.select.path.length >= 3); k++) {
+      await page.click('#step-100');
+      s = await waitState(page, (st, n) => st.status === 'paused' && st.run.progress && st.run.progress.iterations === n && !st.phasesPending, 1 + 100 * k, 60000);
+    }
+    assert.ok(s.teach.select.path.length >= 3, `the selection goes ${s.teach.select.path.length - 1} levels down`);
+    const path = s.teach.select.path;
+    const box = await page.getByTestId('tree-view').boundingBox();
+    const overlaps = (ls) => {
+      const out = [];
+      for (let i = 0; i < ls.length; i++) for (let j = i + 1; j < ls.length; j++) {
+        const a = ls[i], b = ls[j];
+        if (a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h) out.push(`${a.text} / ${b.text}`);
+      }
+      return out;
+    };
+    for (const id of path.slice(1, 4)) {
+      const [x, y] = await page.evaluate((n) => window.hexplan.treeNode(n), id);
+      await page.mouse.move(box.x + x, box.y + y);
+      const labels = await page.waitForFunction((n) => {
+        const ls = window.hexplan.treeLabels();
+        return ls.some((l) => l.text.startsWith(`#${n} `)) && ls.length > 1 ? ls : null;
+      }, id, { timeout: 5000, polling: 50 }).then((h) => h.jsonValue());
+      assert.deepEqual(overlaps(labels), [], `hovering node ${id}`);
+      for (const l of labels) assert.ok(l.x >= 0 && l.y >= 0 && l.x + l.w <= box.width + 0.5 && l.y + l.h <= box.height + 0.5, `${l.text} inside the view`);
+    }
+    assert.deepEqual(errors, []);
+  } finally {
+    await app.close();
+  }
+});
