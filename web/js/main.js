@@ -93,7 +93,14 @@ function currentStates() {
 function currentRobot() { const p = currentPlan(); return robotFrom(p && p.robot); }
 function currentBroken() {
   const p = currentPlan();
-  if (p && p.broken_legs) return new Set(p.broken_legs);
+  if (p && p.broken_legs) {
+    // legs broken at the start, and those broken mid-walk (plan.faults) once they are up
+    // after their fault step (before that they still carry load, docs/model.md §7.3)
+    const out = new Set(p.broken_legs);
+    const k = player.step, st = p.states[Math.min(k, p.states.length - 1)];
+    for (const f of p.faults || []) if (f.step <= k && st && !st.contact[f.leg - 1]) out.add(f.leg);
+    return out;
+  }
   if (run.run) return new Set(run.brokenAtStart || []);
   return app.broken;
 }
