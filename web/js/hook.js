@@ -26,6 +26,8 @@ export function installHook(app, parts) {
       playback: { t: player.t, step: player.step, steps: player.n, playing: player.playing },
       map: { name: doc.source, dirty: doc.dirty, undo: doc.undoStack.length, redo: doc.redoStack.length, ...counts },
       broken: [...app.broken].sort(),
+      // the legs drawn broken at the step shown (up from the start, or up after a mid-walk fault)
+      brokenShown: [...parts.currentBroken()].sort(),
       method: methods.method,
       phasesPending: run.phasesPending,
       caption: document.querySelector('#caption').textContent,

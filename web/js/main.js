@@ -208,7 +208,7 @@ function onKey(e) {
 async function init() {
   bindControls();
   editor.setTool('pan');
-  installHook(app, { run, gait, player, treeView, methods, compare, view, doc: app.doc, editor, url: ctx.url });
+  installHook(app, { run, gait, player, treeView, methods, compare, view, doc: app.doc, editor, url: ctx.url, currentBroken });
   try {
     const [ms, ps] = await Promise.all([api.methods(), api.params()]);
     methods.load(ms, ps);

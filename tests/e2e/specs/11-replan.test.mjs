@@ -77,6 +77,11 @@ test('break a leg at the current step and replan from there, twice', async () =>
     const s1 = await breakAndReplan(page, 3, s0.run.id);
     const second = (await api('GET', `/api/runs/${s1.run.id}`)).body.plan;
     checkContinued(first, second, k, 3, s1);
+    // the map draws L3 broken once it is up after step k, not while it still stands
+    const up = second.states.findIndex((st, i) => i > k && !st.contact[2]);
+    assert.deepEqual(s1.brokenShown, second.states[k].contact[2] ? [] : [3], `at step ${k}`);
+    await goToStep(page, up);
+    assert.deepEqual((await state(page)).brokenShown, [3], `at step ${up}, L3 up`);
     assert.deepEqual(s1.gait.map((r) => r.slice(0, k)), s0.gait.map((r) => r.slice(0, k)));
     assert.equal(second.method, 'free-gait');
 
