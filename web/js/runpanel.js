@@ -112,7 +112,7 @@ export function installRunPanel(ctx) {
       app.pendingStep = undefined;
       if (run.error && run.error.status === 404) {
         // the continued run is gone (the server keeps the newest ended runs on disk)
-        const msg = `Run ${c.run} is not on the server any more, so its continuation from step ${c.step} cannot be shown (the server keeps the newest 200 ended runs; ${run.error.message}). Run plans this map from the start.`;
+        const msg = `Run ${c.run} is not on the server any more (it keeps the newest 200 ended runs), so its continuation from step ${c.step} cannot be shown. Run plans this map from the start.`;
         run.error = { status: 404, code: run.error.code, message: msg };
         showError(run.error);
       }

@@ -192,6 +192,16 @@ test('a session at 800 px: replan twice, Back, reload, change of mind; Forward',
     assert.deepEqual(sR.gait, sA.gait);
     assert.equal(sR.method, 'sliding-mcts');
     assert.equal(await page.inputValue('#param-n_samp'), '150');
+    // the link in a new tab (a fresh context): the same continued plan
+    const other = await openApp(hash.slice(1));
+    try {
+      const sO = await settled(other.page, sR.run.id);
+      assert.deepEqual((await planOf(sO)).states, planA.states, 'a new tab shows the same continued plan');
+      assert.deepEqual(sO.gait, sA.gait);
+      assert.equal(sO.playback.step, k2);
+    } finally {
+      await other.close();
+    }
 
     // change of mind: from step 2 of this plan, L1 instead, with the free gait (L3's later
     // fault is dropped), as a new history entry
