@@ -9,6 +9,8 @@ add_executable(planner_tests
   planner/faults_test.cpp
   planner/terrain_test.cpp
   planner/rules_test.cpp
+  planner/footholds_test.cpp
+  planner/policy_test.cpp
   planner/reference_feasibility.cpp
 )
 target_link_libraries(planner_tests PRIVATE hexplan_io GTest::gtest_main hexplan_warnings)
