@@ -1,6 +1,6 @@
 // Every method on the built-in maps: goals, stuck cases, broken legs, the validator's
-// verdict on each plan, determinism, the expert's choice on a constructed case, and
-// golden plans.
+// verdict on each plan, determinism, the expert's choice on a constructed case, and the
+// result of a run against the stop rule and the result's definitions.
 #include "io/files.h"
 #include "plan/planner.h"
 #include "plan/validate.h"
@@ -142,15 +142,48 @@ TEST(Expert, ShiftsTheBodyFirstThenLiftsTheMostRestrictedLeg) {
   EXPECT_TRUE(has_leg(plan.states[2].contact, 0));
 }
 
-TEST(Golden, FreeGaitAndSlidingMctsOnFlat) {
-  // Golden plans (seed 1): any change to the model or the search shows here first.
-  const Plan free_gait = make_plan(request("flat", Method::FreeGait));
-  EXPECT_EQ(free_gait.result.steps, 16);
-  EXPECT_NEAR(free_gait.result.advance, 8.10447925162223, 1e-9);
+// The result of a run on flat against the stop rule and the result's definitions
+// (docs/model.md §8.1, §11), each recomputed here from the states: it used to compare with
+// numbers copied from one run's output. On flat the start is (0, 0) and the goal (8, 0), so
+// a state's advance is its body's x.
+void expect_result_follows_from_the_states(const Plan& plan) {
+  ASSERT_GE(plan.states.size(), 2u);
+  const std::size_t n = plan.states.size();
+  EXPECT_EQ(plan.result.status, PlanStatus::Goal) << plan.result.reason;
+  EXPECT_EQ(plan.result.steps, static_cast<int>(n) - 1);
+  // The run ends at the first state whose advance reaches the goal distance 8 m.
+  for (std::size_t k = 0; k + 1 < n; ++k) EXPECT_LT(plan.states[k].body.x(), 8.0 - 1e-9) << "state " << k;
+  EXPECT_GE(plan.states.back().body.x(), 8.0 - 1e-9);
+  EXPECT_DOUBLE_EQ(plan.result.advance, plan.states.back().body.x());
+  EXPECT_DOUBLE_EQ(plan.result.avg_step_length, plan.states.back().body.x() / static_cast<double>(n - 1));
+  double margin = 0, travelled = 0;
+  for (std::size_t k = 1; k < n; ++k) {
+    margin += plan.states[k].margin;
+    travelled += (plan.states[k].body - plan.states[k - 1].body).norm();
+    // The recorded step is the body's displacement (the paper model moves along MD = +x).
+    EXPECT_NEAR(plan.states[k].step, (plan.states[k].body - plan.states[k - 1].body).norm(), 1e-12) << "state " << k;
+    EXPECT_NEAR(plan.states[k].body.y(), 0.0, 1e-12) << "state " << k;
+  }
+  EXPECT_NEAR(plan.result.mean_margin, margin / static_cast<double>(n - 1), 1e-12);
+  EXPECT_NEAR(travelled, plan.states.back().body.x(), 1e-9);  // straight along +x
+  // A lower bound on the steps: no body move is longer than the longest chord of a leg's
+  // workspace along x: for L2 (sector of 0.20-0.86 m, 90 +- 45 deg about C_2) the chord at
+  // height b between the 45 and 135 deg rays is 2b, and b sqrt 2 <= 0.86, so 2 (0.86 /
+  // sqrt 2) = 1.216 m (the other sectors are this one turned, so no longer along any
+  // direction). 8 / 1.216 = 6.6: at least 7 steps.
+  EXPECT_GE(plan.result.steps, 7);
+  EXPECT_EQ(violations_text(plan), "");
+}
+
+TEST(Methods, FreeGaitAndSlidingMctsOnFlatEndWhereTheStopRuleSays) {
+  expect_result_follows_from_the_states(make_plan(request("flat", Method::FreeGait)));
   const Plan sliding = make_plan(request("flat", Method::SlidingMcts));
-  EXPECT_EQ(sliding.result.steps, 15);
-  EXPECT_EQ(sliding.result.nodes, 5137u);
-  EXPECT_NEAR(sliding.result.advance, 8.10447925162223, 1e-9);
+  expect_result_follows_from_the_states(sliding);
+  // Sliding-MCTS: one rollout per sample at most, and N_Samp = 500 samples for each decision
+  // but a goal found early; each decision but the last commits one transition, so at most
+  // steps decisions: iterations <= 500 steps.
+  EXPECT_LE(sliding.result.rollouts, sliding.result.iterations);
+  EXPECT_LE(sliding.result.iterations, 500u * static_cast<std::uint64_t>(sliding.result.steps));
 }
 
 TEST(Validator, FindsAMovedSupportFootAndAFootOffTheTerrain) {
@@ -176,14 +209,32 @@ TEST(Methods, RootParallelSlidingMctsIsValidAndDeterministicForAGivenThreadCount
   PlanRequest rq = request("random-400", Method::SlidingMcts, 0, 3);
   rq.params.threads = 2;
   rq.params.n_samp = 200;
-  const Plan a = make_plan(rq);
+  // One iterate() is one decision of the root-parallel search: N_Samp = 200 samples split
+  // 100 + 100 between the threads. Counted here by the calls (the last one, which ends the
+  // run, also decides), and checked after each call: the iteration count is 200 per
+  // decision (not 100 per thread, not 200 per thread), and every decision but the one that
+  // ends the run commits exactly one transition (the root slides by one).
+  PlanRun run(rq);
+  std::uint64_t decisions = 0;
+  bool more = true;
+  while (more) {
+    const int before = run.progress().steps;
+    more = run.iterate();
+    ++decisions;
+    EXPECT_EQ(run.progress().iterations, 200u * decisions) << "decision " << decisions;
+    if (more) {
+      EXPECT_EQ(run.progress().steps, before + 1) << "decision " << decisions;
+    }
+    ASSERT_LT(decisions, 2000u) << "no end after 2000 decisions";
+  }
+  const Plan a = run.plan();
   const Plan b = make_plan(rq);
   EXPECT_EQ(violations_text(a), "");
   ASSERT_EQ(a.states.size(), b.states.size());
   for (std::size_t k = 0; k < a.states.size(); ++k) EXPECT_EQ(a.states[k].feet, b.states[k].feet);
   EXPECT_EQ(a.result.nodes, b.result.nodes);
-  // Each decision is one iteration of N_Samp samples split across the threads.
-  EXPECT_EQ(a.result.iterations % 200, 0u);
+  EXPECT_EQ(a.result.iterations, 200u * decisions);
+  EXPECT_EQ(b.result.iterations, a.result.iterations);
 }
 
 TEST(Methods, TheTreeExportMarksTheWholeCommittedPath) {
