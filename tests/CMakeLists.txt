@@ -34,3 +34,17 @@ add_subdirectory(install)
 # scripts/fuzz builds build-fuzz/ with clang (ASan + libFuzzer) and fails on any finding.
 add_test(NAME fuzz_smoke COMMAND ${HEXPLAN_SOURCE_ROOT}/scripts/fuzz --seconds 3)
 set_tests_properties(fuzz_smoke PROPERTIES TIMEOUT 1800 RUN_SERIAL TRUE)
+
+# The stored plans of tests/golden/plans (the renderer's fixtures, tests/golden/README.md):
+# each must pass `hexplan check` (it exits 1 on any violation of docs/model.md §12, which
+# fails the test), and together they must be what their one command, scripts/golden-plans,
+# makes today (byte for byte, timing fields zeroed): a change in the planner or the plan
+# format shows here, and `scripts/golden-plans` rewrites them.
+file(GLOB HEXPLAN_GOLDEN_PLANS CONFIGURE_DEPENDS ${HEXPLAN_SOURCE_ROOT}/tests/golden/plans/*.json)
+foreach(plan_file ${HEXPLAN_GOLDEN_PLANS})
+  get_filename_component(plan_name ${plan_file} NAME_WE)
+  add_test(NAME golden_plan_check.${plan_name} COMMAND hexplan check ${plan_file})
+  set_tests_properties(golden_plan_check.${plan_name} PROPERTIES TIMEOUT 60 ENVIRONMENT "HEXPLAN_ROOT=${HEXPLAN_SOURCE_ROOT}")
+endforeach()
+add_test(NAME golden_plans_reproduce COMMAND ${HEXPLAN_SOURCE_ROOT}/scripts/golden-plans --check $<TARGET_FILE:hexplan>)
+set_tests_properties(golden_plans_reproduce PROPERTIES TIMEOUT 300)

@@ -126,7 +126,9 @@ TEST_F(RenderCommand, BadOptionsNameTheOption) {
   EXPECT_EQ(error_field([&] { cli::render_command({"--plan", plan_}); }), "--out");
   EXPECT_EQ(error_field([&] { cli::render_command({"--out", o}); }), "--plan");
   EXPECT_EQ(error_field([&] { cli::render_command({"--plan", plan_, "--out", o, "--size", "10x10"}); }), "--size");
-  EXPECT_EQ(error_field([&] { cli::render_command({"--plan", plan_, "--out", o, "--step", "48"}); }), "--step");
+  // The first step past the plan's last state (states 0..steps): out of range.
+  const std::string past_end = std::to_string(hole().states.size());
+  EXPECT_EQ(error_field([&] { cli::render_command({"--plan", plan_, "--out", o, "--step", past_end}); }), "--step");
   EXPECT_EQ(error_field([&] { cli::render_command({"--plan", plan_, "--out", o, "--step", "two"}); }), "--step");
   EXPECT_EQ(error_field([&] { cli::render_command({"--plan", plan_, "--out", o, "--view", "side"}); }), "--view");
   EXPECT_EQ(error_field([&] { cli::render_command({"--plan", plan_, "--out", o, "--view", "tree"}); }), "--view tree");
