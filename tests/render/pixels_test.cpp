@@ -109,23 +109,39 @@ TEST(GaitView, EveryCellHasTheColourOfItsLegState) {
   const int w = 800, h = 260;
   const Image img = decode_png(render_plan_png(plan, nullptr, View::Gait, -1, w, h));
   const GaitLayout g = gait_layout(plan, whole(w, h), Style::for_size(w, h));
-  int support = 0, swing = 0, fault = 0;
+  // Per colour, bounds on its pixel count derived from the geometry: a cell (g.cell, less a
+  // white gap of at most max(1, round(scale)) px on each side) covers at least the pixels
+  // lying wholly inside the cell shrunk by that gap, and at most the pixels the whole cell
+  // touches.
+  const Rgba palette[3] = {colors::gait_support, colors::gait_swing, colors::gait_fault};
+  long inner[3] = {0, 0, 0}, outer[3] = {0, 0, 0};
+  const double gap = std::max(1.0, std::round(Style::for_size(w, h).scale));
+  auto inside = [](double a0, double a1) { return std::max(0L, static_cast<long>(std::floor(a1)) - static_cast<long>(std::ceil(a0))); };
+  auto touched = [](double a0, double a1) { return std::max(0L, static_cast<long>(std::ceil(a1)) - static_cast<long>(std::floor(a0))); };
   for (std::size_t k = 1; k < plan.states.size(); ++k) {
     const StateRecord& s = plan.states[k];
     for (int leg = 0; leg < kLegs; ++leg) {
       // Paper Fig. 13: support yellow; up at the end and not support: fault red; else swing black.
       const bool sup = s.support && has_leg(*s.support, leg);
       const bool up = !has_leg(s.contact, leg);
-      const Rgba want = sup ? colors::gait_support : up ? colors::gait_fault : colors::gait_swing;
-      (sup ? support : up ? fault : swing)++;
+      const int cls = sup ? 0 : up ? 2 : 1;
       const Rect c = g.cell(static_cast<int>(k), leg);
-      EXPECT_TRUE(near_color(img, {c.cx(), c.cy()}, want, 0)) << "transition " << k << ", L" << leg + 1;
+      EXPECT_TRUE(near_color(img, {c.cx(), c.cy()}, palette[cls], 0)) << "transition " << k << ", L" << leg + 1;
+      inner[cls] += inside(c.x + gap, c.right() - gap) * inside(c.y + gap, c.bottom() - gap);
+      outer[cls] += touched(c.x, c.right()) * touched(c.y, c.bottom());
     }
   }
-  // The broken leg L5 is red in every column; the run lifted other legs too.
-  EXPECT_EQ(fault, static_cast<int>(plan.states.size() - 1) + 7);
-  EXPECT_GT(swing, 40);
-  EXPECT_GT(support, 150);
+  // The pixels of the rendered chart area with exactly each colour.
+  long count[3] = {0, 0, 0};
+  for (int y = static_cast<int>(std::floor(g.cells.y)); y < static_cast<int>(std::ceil(g.cells.bottom())); ++y)
+    for (int x = static_cast<int>(std::floor(g.cells.x)); x < static_cast<int>(std::ceil(g.cells.right())); ++x)
+      for (int c = 0; c < 3; ++c) count[c] += img.at(x, y) == palette[c] ? 1 : 0;
+  const char* name[3] = {"support", "swing", "fault"};
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_GT(inner[c], 0) << name[c];  // the plan has cells of every kind
+    EXPECT_GE(count[c], inner[c]) << name[c] << " pixels";
+    EXPECT_LE(count[c], outer[c]) << name[c] << " pixels";
+  }
 }
 
 TEST(View3d, BodyTopAndSkyHaveTheirColours) {
