@@ -15,13 +15,13 @@ add_executable(planner_tests
 )
 target_link_libraries(planner_tests PRIVATE hexplan_io GTest::gtest_main hexplan_warnings)
 target_compile_definitions(planner_tests PRIVATE HEXPLAN_SOURCE_ROOT="${HEXPLAN_SOURCE_ROOT}")
-gtest_discover_tests(planner_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXPLAN_ROOT=${HEXPLAN_SOURCE_ROOT}")
+gtest_discover_tests(planner_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXPLAN_ROOT=${HEXPLAN_SOURCE_ROOT}" TIMEOUT 600)
 
 add_executable(io_tests io/codec_test.cpp io/cli_test.cpp)
 target_link_libraries(io_tests PRIVATE hexplan_io GTest::gtest_main hexplan_warnings)
 target_compile_definitions(io_tests PRIVATE HEXPLAN_BINARY="$<TARGET_FILE:hexplan>" HEXPLAN_SOURCE_ROOT="${HEXPLAN_SOURCE_ROOT}")
 add_dependencies(io_tests hexplan)
-gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXPLAN_ROOT=${HEXPLAN_SOURCE_ROOT}")
+gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXPLAN_ROOT=${HEXPLAN_SOURCE_ROOT}" TIMEOUT 300)
 
 # Test suites of the subsystems, each in its own folder with its own CMakeLists (a missing
 # one fails the configuration).

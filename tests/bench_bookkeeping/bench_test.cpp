@@ -73,8 +73,10 @@ TEST(BenchReport, CsvHasTheDocumentedColumns) {
 }
 
 TEST(BenchCommand, RecordsCrashedAndTimedOutRunsAndGoesOn) {
-  const auto dir = std::filesystem::temp_directory_path() / "hexplan-bench-test";
-  std::filesystem::remove_all(dir);
+  // A folder of this process's own (mkdtemp): removing it can never touch another run's.
+  std::string templ = (std::filesystem::temp_directory_path() / "hexplan-bench-test-XXXXXX").string();
+  ASSERT_NE(::mkdtemp(templ.data()), nullptr);
+  const std::filesystem::path dir = templ;
   const std::string bin = HEXPLAN_BINARY;
   // wave crashes (test hook), tripod runs; 2 maps of 300 footholds.
   ASSERT_EQ(run("HEXPLAN_BENCH_CRASH=wave " + bin + " bench --densities 300 --maps 2 --methods tripod,wave --jobs 2 --no-figures --out " +
@@ -108,11 +110,19 @@ TEST(BenchCommand, RecordsCrashedAndTimedOutRunsAndGoesOn) {
   ASSERT_EQ(csv2.size(), 2u);
   EXPECT_NE(csv2[1].find(",sliding-mcts,timeout,false,"), std::string::npos) << csv2[1];
   EXPECT_NE(csv2[1].find("reached the time limit"), std::string::npos) << csv2[1];
+  std::filesystem::remove_all(dir);
 }
 
 TEST(BenchCommand, RejectsBadOptions) {
   const std::string bin = HEXPLAN_BINARY;
-  EXPECT_EQ(run(bin + " bench --methods tripod,nope --out /tmp/x 2>/dev/null"), 2);
+  // Its --out is a folder of its own: if the option check came back broken, the bench would
+  // write there, not into a shared /tmp path.
+  std::string templ = (std::filesystem::temp_directory_path() / "hexplan-bench-reject-XXXXXX").string();
+  ASSERT_NE(::mkdtemp(templ.data()), nullptr);
+  const std::filesystem::path dir = templ;
+  EXPECT_EQ(run(bin + " bench --methods tripod,nope --out " + (dir / "out").string() + " 2>/dev/null"), 2);
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  std::filesystem::remove_all(dir);
   EXPECT_EQ(run(bin + " bench --densities 300,x 2>/dev/null"), 2);
   EXPECT_EQ(run(bin + " bench --maps 0 2>/dev/null"), 2);
 }

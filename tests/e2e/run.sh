@@ -23,12 +23,16 @@ if [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
   echo "$want" > "$stamp"
 fi
 
-health() { node -e "fetch(process.argv[1]).then(r=>process.exit(r.ok?0:1),()=>process.exit(1))" "$1/api/health"; }
+# One health request, at most 2 s.
+health() { node -e "fetch(process.argv[1],{signal:AbortSignal.timeout(2000)}).then(r=>process.exit(r.ok?0:1),()=>process.exit(1))" "$1/api/health"; }
+
+# Every test is bounded: node's runner fails a test still running after this long.
+TEST_TIMEOUT_MS=600000
 
 if [ -n "${HEXPLAN_URL:-}" ]; then
   # a server that is already running (development)
   health "$HEXPLAN_URL" || { echo "e2e: no server answers at $HEXPLAN_URL" >&2; exit 1; }
-  exec node --test --test-concurrency=1 specs/*.test.mjs
+  exec node --test --test-concurrency=1 --test-timeout="$TEST_TIMEOUT_MS" specs/*.test.mjs
 fi
 
 port="$(node -e "const s=require('net').createServer();s.listen(0,'127.0.0.1',()=>{console.log(s.address().port);s.close()})")"
@@ -37,7 +41,10 @@ log="$(mktemp)"
 "$BIN" serve --host 127.0.0.1 --port "$port" --maps-dir "$maps" >"$log" 2>&1 &
 server=$!
 cleanup() {
+  # SIGTERM, at most 10 s to exit, then SIGKILL: the wait below always returns.
   kill "$server" 2>/dev/null || true
+  for _ in $(seq 1 100); do kill -0 "$server" 2>/dev/null || break; sleep 0.1; done
+  kill -9 "$server" 2>/dev/null || true
   wait "$server" 2>/dev/null || true
   rm -rf "$maps" "$log"
 }
@@ -55,6 +62,6 @@ if [ -n "${E2E_FILTER:-}" ]; then
   mapfile -t specs < <(printf '%s\n' "${specs[@]}" | grep -E "$E2E_FILTER")
 fi
 status=0
-HEXPLAN_URL="http://127.0.0.1:$port" node --test --test-concurrency=1 "${specs[@]}" || status=$?
+HEXPLAN_URL="http://127.0.0.1:$port" node --test --test-concurrency=1 --test-timeout="$TEST_TIMEOUT_MS" "${specs[@]}" || status=$?
 if [ "$status" -ne 0 ]; then echo "e2e: server log:" >&2; tail -n 40 "$log" >&2; fi
 exit "$status"

@@ -109,7 +109,9 @@ TEST(HttpAttack, AnOversizedBodyGets413TheClientCanRead) {
     EXPECT_TRUE(send_raw(fd, head + std::string(size, ' '))) << "the whole body could be sent";
     std::string reply;
     char buf[4096];
-    while (true) {
+    // Each recv waits at most 10 s (SO_RCVTIMEO), all of them at most 30 s.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (std::chrono::steady_clock::now() < deadline) {
       const ssize_t n = ::recv(fd, buf, sizeof buf, 0);
       if (n <= 0) break;
       reply.append(buf, static_cast<std::size_t>(n));

@@ -3,7 +3,9 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <signal.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -173,7 +175,10 @@ RawReply raw_request(int port, const std::string& bytes, std::chrono::millisecon
   const int fd = connect_to(port);
   if (fd < 0) return out;
   send_all(fd, bytes);  // the server may close early (a refused body); read what it said
-  while (true) {
+  // Each read waits at most `wait`, and all of them together at most 60 s: a server that
+  // trickles bytes cannot keep the test reading forever.
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < deadline) {
     const int r = read_some(fd, out.bytes, static_cast<int>(wait.count()));
     if (r == 0) {
       out.closed = true;
@@ -228,12 +233,27 @@ pid_t start_serve(const std::filesystem::path& maps, int& port) {
     ::_exit(127);
   }
   ::close(out[1]);
+  // The ready line, waited for at most 20 s in all (a server that hangs before printing it
+  // must not hang the test); without it the child is stopped and reaped, so no server
+  // outlives a failed start.
   std::string line;
-  char c;
-  while (line.find('\n') == std::string::npos && ::read(out[0], &c, 1) == 1) line += c;
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  while (line.find('\n') == std::string::npos) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd p{out[0], POLLIN, 0};
+    if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) <= 0) break;
+    char c;
+    if (::read(out[0], &c, 1) != 1) break;
+    line += c;
+  }
   ::close(out[0]);
   const auto at = line.find("http://127.0.0.1:");
   if (at != std::string::npos) port = std::stoi(line.substr(at + 17));
+  if (port == 0) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    return -1;
+  }
   return pid;
 }
 

@@ -8,8 +8,17 @@ cmake=$1 build=$2 src=$3 version=$4 bindir=$5 pkglibdir=$6 datadir=$7
 unset HEXPLAN_ROOT
 tmp=$(mktemp -d)
 server=""
+# Stops the server: SIGTERM, at most 10 s for it to exit, then SIGKILL (so `wait` returns).
+stop_server() {
+  [ -n "$server" ] || return 0
+  kill "$server" 2>/dev/null || true
+  for _ in $(seq 1 100); do kill -0 "$server" 2>/dev/null || break; sleep 0.1; done
+  kill -9 "$server" 2>/dev/null || true
+  wait "$server" 2>/dev/null || true
+  server=""
+}
 cleanup() {
-  if [ -n "$server" ]; then kill "$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; fi
+  stop_server
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -66,21 +75,22 @@ done
 [ "$(get /api/maps/hole "$tmp/hole")" = 200 ] || fail "GET /api/maps/hole did not answer 200"
 grep -q '"name": *"hole"' "$tmp/hole" || fail "GET /api/maps/hole is not the hole map: $(head -c 300 "$tmp/hole")"
 
-kill "$server"
-wait "$server" 2>/dev/null || true
-server=""
+stop_server
 
 # A picture from the installed binary, drawn by the installed module.
-"$bin" plan --map flat --method free-gait --out "$tmp/plan.json" 2>/dev/null
-"$bin" render --plan "$tmp/plan.json" --view gait --size 320x120 --out "$tmp/gait.png" 2>/dev/null
+timeout 120 "$bin" plan --map flat --method free-gait --out "$tmp/plan.json" 2>/dev/null
+timeout 120 "$bin" render --plan "$tmp/plan.json" --view gait --size 320x120 --out "$tmp/gait.png" 2>/dev/null
 [ "$(head -c 8 "$tmp/gait.png" | od -An -tx1 | tr -d ' \n')" = 89504e470d0a1a0a ] || fail "render wrote no PNG"
 
 # Without its data the installed binary refuses to serve, naming where it looked.
 bare=$tmp/bare
 mkdir -p "$bare/$bindir"
 cp "$bin" "$bare/$bindir/"
-if "$bare/$bindir/hexplan" serve --host 127.0.0.1 --port 0 --maps-dir "$tmp/user-maps" >"$tmp/bare.log" 2>&1; then
-  fail "serve without its data started"
+# (at most 30 s: a serve that starts anyway is stopped by timeout, exit status 124)
+rc=0
+timeout 30 "$bare/$bindir/hexplan" serve --host 127.0.0.1 --port 0 --maps-dir "$tmp/user-maps" >"$tmp/bare.log" 2>&1 || rc=$?
+if [ "$rc" = 0 ] || [ "$rc" = 124 ]; then
+  fail "serve without its data started (exit status $rc)"
 fi
 grep -q "looked in .*$bare/$datadir" "$tmp/bare.log" || fail "serve without its data did not say where it looked: $(cat "$tmp/bare.log")"
 

@@ -37,8 +37,10 @@ Result run(const std::string& args) {
   return r;
 }
 
+// A path in this process's own temporary folder (pid in the name: two builds testing at once
+// on one machine never share, or remove, each other's files).
 std::string tmp(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("hexplan-cli-test-" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("hexplan-cli-test-" + std::to_string(::getpid()) + "-" + name)).string();
 }
 
 }  // namespace

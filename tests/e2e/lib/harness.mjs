@@ -90,9 +90,11 @@ export async function assertReachable(page, selector) {
   }, [selector, box.x + box.width / 2, box.y + box.height / 2]);
   if (!top) throw new Error(`${selector} is covered by another element at its centre`);
 }
+// A request to the server under test, bounded: it fails after 30 s without an answer.
 export async function api(method, route, body) {
   const res = await fetch(BASE + route, {
     method, headers: body ? { 'Content-Type': 'application/json' } : {}, body: body ? JSON.stringify(body) : undefined,
+    signal: AbortSignal.timeout(30000),
   });
   const text = await res.text();
   return { status: res.status, body: text ? JSON.parse(text) : null };
