@@ -32,7 +32,20 @@ test('step mcts 10 iterations, then one phase by phase', async () => {
     await page.mouse.click(box.x + nx, box.y + ny);
     assert.equal((await state(page)).tree.selected, 5);
     assert.match(await page.textContent('#node-info'), /node 5 +parent 0 +depth 1/);
-    assert.match(await page.textContent('#node-info'), /visits 1 +value 1\.0000/);
+    // Derived, not copied: the flat start has more than 10 actions (each of the 6 sets of
+    // five legs leaves no gap over 120 deg between feet, so is feasible, with 3 step lengths:
+    // 18 already), so each of the 10 iterations expanded a new child of the root and rolled
+    // out from it once: nodes 1..10 hang from the root, node 5 has visits 1, and its value
+    // X = N_pass / N_visit is that one rollout's outcome, 0 or 1. The panel shows the
+    // server's numbers for node 5 (the ?tree=1 columns).
+    for (let k = 1; k <= 10; k++) assert.equal(withTree.body.tree.parent[withTree.body.tree.id.indexOf(k)], 0, `node ${k}`);
+    const k5 = withTree.body.tree.id.indexOf(5);
+    assert.ok(k5 >= 0, 'node 5 is in the tree');
+    assert.equal(withTree.body.tree.parent[k5], 0);
+    assert.equal(withTree.body.tree.visits[k5], 1);
+    const v5 = withTree.body.tree.value[k5];
+    assert.ok(v5 === 0 || v5 === 1, `one rollout passes or fails, value ${v5}`);
+    assert.match(await page.textContent('#node-info'), new RegExp(`visits 1 +value ${v5.toFixed(4).replace('.', '\\.')}`));
 
     // Step 1: the phases come one at a time
     await page.getByTestId('step-button').click();
