@@ -39,15 +39,18 @@ double chi_square_critical(int df, double alpha) {
   return hi;
 }
 
-// A flat 0.1 m grid around the start: every swing leg has tens of candidate footholds.
-MapSpec flat_grid() {
+// A flat 0.1 m grid around the start (every swing leg has tens of candidate footholds),
+// with the robot's start pad.
+Terrain flat_grid(const Robot& robot) {
   MapSpec m;
   Shape r;
   r.min = Vec2(-2, -2.5);
   r.max = Vec2(10.5, 2.5);
   m.regions.push_back(r);
   m.resolution = 0.1;
-  return m;
+  std::vector<Vec2> pad;
+  for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, m.start, m.start_yaw));
+  return Terrain(m, pad);
 }
 
 // The start stance with L6 held up (an environmental fault leg, not broken): five feet on
@@ -109,10 +112,7 @@ TEST(RandomPolicy, PaperPresetDrawsUniformlyFromTheActionSpace) {
   // lengths x 3 foothold combinations = 45 actions (each (s, l) has >= 4 candidates per
   // swing leg on the grid, so 3 distinct combinations).
   const Robot robot;
-  const MapSpec m = flat_grid();
-  std::vector<Vec2> pad;
-  for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, m.start, m.start_yaw));
-  const Terrain terrain(m, pad);
+  const Terrain terrain = flat_grid(robot);
   Params params;
   params.footholds_per_action = 3;
   const TransitionModel model(robot, terrain, params, 0);
@@ -138,10 +138,7 @@ TEST(RandomPolicy, ExtendedPresetRolloutsNeverDrawAReplacementMove) {
   // better"): 15 + 5 = 20. The re-placement moves are the ones with l = 0. Rollouts draw
   // among the 15 body moves only, uniformly (df 14).
   const Robot robot;
-  const MapSpec m = flat_grid();
-  std::vector<Vec2> pad;
-  for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, m.start, m.start_yaw));
-  const Terrain terrain(m, pad);
+  const Terrain terrain = flat_grid(robot);
   const Params params = preset_params("extended");
   ASSERT_EQ(params.footholds_per_action, 1);
   ASSERT_EQ(params.replacement, 1);
