@@ -40,6 +40,8 @@ if ldd "$bin" | grep -i osmesa; then fail "the installed binary links OSMesa"; f
 elsewhere=$tmp/elsewhere
 mkdir -p "$elsewhere"
 cd "$elsewhere"
+# The log exists before the server starts: the first read below must not race its creation.
+: >"$tmp/serve.log"
 "$bin" serve --host 127.0.0.1 --port 0 --maps-dir "$tmp/user-maps" >"$tmp/serve.log" 2>&1 &
 server=$!
 port=""
