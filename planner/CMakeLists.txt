@@ -8,9 +8,11 @@ add_library(hexplan_planner STATIC
   terrain/terrain.cpp
   gait/support_state.cpp
   gait/transition.cpp
+  gait/periodic_gait.cpp
   plan/planner.cpp
   plan/validate.cpp
   plan/stance.cpp
+  search/stop.cpp
 )
 target_include_directories(hexplan_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexplan_planner PUBLIC Eigen3::Eigen PRIVATE hexplan_warnings)

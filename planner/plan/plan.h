@@ -4,6 +4,7 @@
 #include "core/params.h"
 #include "gait/transition.h"
 #include "robot/robot.h"
+#include "search/stop.h"
 #include "terrain/map_spec.h"
 
 #include <cstdint>
@@ -26,12 +27,13 @@ const std::vector<MethodInfo>& method_registry();
 const MethodInfo& method_info(Method m);
 std::optional<Method> method_from_name(const std::string& name);
 
-enum class PlanStatus { Running, Goal, Stuck, Budget, Cancelled };
+// PlanStatus (search/stop.h): running, goal, stuck, budget, cancelled.
 const char* status_name(PlanStatus s);  // "running", "goal", "stuck", "budget", "cancelled"
 
 struct PlanResult {
-  PlanStatus status = PlanStatus::Running;
-  std::string reason;        // a sentence
+  PlanStatus status = PlanStatus::Running;  // stop_status(stop)
+  StopReason stop = StopReason::None;       // why the run ended (search/stop.h)
+  std::string reason;                       // a sentence: stop_message of the stop
   bool reached_goal = false;
   double advance = 0;          // m, progress along the start-goal direction
   int steps = 0;               // committed transitions

@@ -3,7 +3,8 @@
 // its own domain (the transition model keeps per-thread scratch buffers) and its own seed,
 // share every decision. Each tree takes its share of the N_Samp samples from the common
 // root; the root children are then merged by state (values by maximum, as the backup
-// does; visits summed) and every tree slides to the merged best child. The trees share
+// does; visits summed) and every tree slides to the merged best child, chosen by
+// Sliding-MCTS's own decision rule (slide_choice, search/mcts_core.h). The trees share
 // nothing while they sample, so no lock and no virtual loss is needed, and for a given T
 // the plan is deterministic. One iterate() is one whole decision.
 #include "search/sliding_mcts.h"
@@ -28,7 +29,7 @@ public:
     for (std::size_t w = 0; w < domains.size(); ++w)
       workers_.push_back(std::make_unique<Worker>(*domains[w], params, seed + 0x9E3779B97F4A7C15ULL * w, start, nullptr));
     children_.resize(workers_.size());
-    if (domains.front()->at_goal(start)) this->finish(SearchStatus::Goal, "the start is at the goal");
+    this->check_start();
   }
 
   // The first worker's tree stands for the search (progress, tree export).
@@ -51,40 +52,33 @@ public:
     }
     // A goal found by any worker (the lowest index first) is committed with its path.
     for (const auto& w : workers_)
-      if (w->status() == SearchStatus::Goal) {
+      if (w->status() == PlanStatus::Goal) {
         for (const State& s : w->goal_path())
           if (!this->commit_state(s, 0, kNoNode)) return;
         return;
       }
-    // The decision, on the merged root children.
+    // The decision, on the merged root children: Sliding-MCTS's own (slide_choice).
     double reach = 0;
     for (const auto& w : workers_) reach = std::max(reach, w->root_reach());
-    const double ahead = reach - this->domain_.advance(this->committed_.back());
-    if (ahead < prm.progress_eps) {
-      this->finish(SearchStatus::Stuck,
-                   "the farthest rollout from the sliding root got only " + this->fmt(std::max(0.0, ahead)) + " m ahead");
-      return;
-    }
     std::vector<typename Worker::RootChild> merged;
-    for (const auto& children : children_)
-      for (const auto& c : children) {
-        auto it = std::find_if(merged.begin(), merged.end(), [&](const auto& m) { return m.state == c.state; });
-        if (it == merged.end()) {
-          merged.push_back(c);
-        } else {
-          it->value = std::max(it->value, c.value);
-          it->visits += c.visits;
-          it->dead_end = it->dead_end || c.dead_end;
+    const SlideChoice choice = slide_choice(reach - this->domain_.advance(this->committed_.back()), prm.progress_eps, [&] {
+      for (const auto& children : children_)
+        for (const auto& c : children) {
+          auto it = std::find_if(merged.begin(), merged.end(), [&](const auto& m) { return m.state == c.state; });
+          if (it == merged.end()) {
+            merged.push_back(c);
+          } else {
+            it->candidate.value = std::max(it->candidate.value, c.candidate.value);
+            it->visits += c.visits;
+            it->candidate.dead_end = it->candidate.dead_end || c.candidate.dead_end;
+          }
         }
-      }
-    const typename Worker::RootChild* best = nullptr;
-    for (const auto& c : merged)
-      if (!c.dead_end && (!best || c.value > best->value)) best = &c;
-    if (!best) {
-      this->finish(SearchStatus::Stuck, merged.empty() ? "no non-null feasible action"
-                                                       : "every child of the sliding root is a dead end");
-      return;
-    }
+      std::vector<SlideCandidate> out;
+      for (const auto& m : merged) out.push_back(m.candidate);
+      return out;
+    });
+    if (choice.index < 0) return this->finish(choice.stop);
+    const auto* best = &merged[static_cast<std::size_t>(choice.index)];
     const State next = best->state;
     const std::uint8_t stall = this->stall_after(this->committed_.back(), this->committed_stall_.back(), next);
     if (!this->commit_state(next, stall, kNoNode)) return;
@@ -96,8 +90,7 @@ public:
     }
     std::size_t size = 0;
     for (const auto& w : workers_) size += w->tree().size();
-    if (size >= static_cast<std::size_t>(prm.max_nodes))
-      this->stop_with_budget("reached the node cap of " + std::to_string(prm.max_nodes) + " nodes");
+    if (size >= static_cast<std::size_t>(prm.max_nodes)) this->stop_at_node_cap();
   }
 
 private:
@@ -108,7 +101,7 @@ private:
     const int share = this->params_.n_samp / n + (w < this->params_.n_samp % n ? 1 : 0);
     for (int k = 0; k < share && !worker.finished() && !worker.root_exhausted(); ++k) worker.sample();
     children_[w].clear();
-    if (worker.status() != SearchStatus::Goal) children_[w] = worker.root_children();
+    if (worker.status() != PlanStatus::Goal) children_[w] = worker.root_children();
   }
 
   std::vector<std::unique_ptr<Worker>> workers_;

@@ -1,8 +1,10 @@
 #pragma once
-// What the three MCTS variants share: the domain they search, the committed plan, the
-// status, counters, the rollout, and the event sink. A variant advances one iteration per
-// iterate() call; a full run is `while (!finished()) iterate();`, and the server's
-// step-through calls exactly the same function.
+// The run interface every method shares (the MCTS configurations of search/mcts_core.h and
+// the gaits of gait/periodic_gait.h): a run advances one iteration per iterate() call; a
+// full run is `while (!finished()) iterate();`, and the server's step-through calls exactly
+// the same function. It owns the committed plan, the stop reason, the counters, the
+// rollout, the event sink, and the one copy of the rules every committed transition is
+// checked against: the goal, the progress rule (N_stop by default), the step cap.
 //
 // A Domain D provides:
 //   using State;
@@ -16,6 +18,7 @@
 //   int action_code(const State&) const; // e.g. the support state (events)
 #include "core/params.h"
 #include "core/random.h"
+#include "search/stop.h"
 #include "search/tree.h"
 
 #include <string>
@@ -23,8 +26,6 @@
 #include <vector>
 
 namespace hexplan {
-
-enum class SearchStatus { Running, Goal, Stuck, Budget };
 
 template <class D>
 class SearchRun {
@@ -39,17 +40,33 @@ public:
   virtual ~SearchRun() = default;
 
   virtual void iterate() = 0;
-  bool finished() const { return status_ != SearchStatus::Running; }
-  SearchStatus status() const { return status_; }
-  const std::string& reason() const { return reason_; }
+  bool finished() const { return stop_.reason != StopReason::None; }
+  PlanStatus status() const { return stop_.status(); }
+  const Stop& stop() const { return stop_; }
+  const std::string& reason() const { return stop_.message; }
   const std::vector<State>& committed() const { return committed_; }
   virtual const Tree<State>& tree() const { return tree_; }
+  // The current search root; kNoNode for a run without a search tree (the gaits).
   virtual std::uint32_t root() const { return root_; }
   // The tree node of the last committed state (kNoNode when it is not in the tree).
   std::uint32_t last_committed_node() const { return last_committed_node_; }
   std::uint64_t nodes_created() const { return nodes_created_; }
   std::uint64_t rollouts() const { return rollouts_; }
   std::uint64_t iterations() const { return iterations_; }
+
+  // A node's value as the tree export and the events show it. Its meaning is the
+  // configuration's (see search/mcts_core.h): by default TreeNode::value itself.
+  virtual double node_value(std::uint32_t node) const { return tree()[node].value; }
+  // The node whose path from the root the tree export marks as the plan: the last committed
+  // node (it may lie below the sliding root when the goal was committed with its path), else
+  // the search root. Fast-MCTS: the master branch's far end while it runs.
+  virtual std::uint32_t plan_end() const {
+    const std::uint32_t end = last_committed_node_;
+    return end == kNoNode || end >= tree().size() ? root() : end;
+  }
+  // Fast-MCTS: the master branch, root first; empty for the other methods.
+  virtual std::vector<std::uint32_t> master_branch() const { return {}; }
+
   // A continued plan (PlanRequest::prefix): the states before the start, first to last, put
   // in front of the committed plan before the first iteration. The search itself starts
   // from the start state as always; only the plan's numbering (step_index, the step cap)
@@ -58,8 +75,19 @@ public:
     committed_.insert(committed_.begin(), earlier.begin(), earlier.end());
     committed_stall_.insert(committed_stall_.begin(), earlier.size(), 0);
   }
-  // Ends the run now with status budget (node or time cap reached outside the search).
-  void stop_with_budget(std::string reason) { finish(SearchStatus::Budget, std::move(reason)); }
+  // Ends the run now (time limit, cancel: reasons decided outside the run). No effect on a
+  // finished run.
+  void stop_now(StopReason reason, const StopDetail& detail = {}) { finish(reason, detail); }
+
+  // The stall count after the transition parent -> child: consecutive transitions that
+  // advanced less than ε (progress_eps), saturating at 255.
+  std::uint8_t stall_after(const State& parent, std::uint8_t parent_stall, const State& child) const {
+    if (domain_.advance(child) - domain_.advance(parent) < params_.progress_eps)
+      return static_cast<std::uint8_t>(std::min(parent_stall + 1, 255));
+    return 0;
+  }
+  // N_stop: a state this many no-progress transitions deep is stuck.
+  bool stuck(std::uint8_t stall) const { return stall >= params_.n_stop; }
 
 protected:
   struct RolloutResult {
@@ -68,13 +96,6 @@ protected:
     bool goal = false;
     bool horizon = false;    // reached stop_advance
   };
-
-  std::uint8_t stall_after(const State& parent, std::uint8_t parent_stall, const State& child) const {
-    if (domain_.advance(child) - domain_.advance(parent) < params_.progress_eps)
-      return static_cast<std::uint8_t>(std::min(parent_stall + 1, 255));
-    return 0;
-  }
-  bool stuck(std::uint8_t stall) const { return stall >= params_.n_stop; }
 
   // Rolls out from `from` with the domain's policy until the goal, `stop_advance`, the
   // stuck rule (the stall count carries on from `stall`), no action, or `max_steps`.
@@ -106,6 +127,66 @@ protected:
       sink_->on_event(std::move(e));
     }
     return r;
+  }
+
+  // The progress rule checked after each committed transition (stall: its count of
+  // consecutive no-progress transitions): N_stop, unless a configuration has its own (the
+  // wave gait's whole-cycle window, which keeps its own window of the transitions it was
+  // shown). A Stop without reason lets the run go on.
+  virtual Stop progress_stop(const State& /*state*/, std::uint8_t stall) {
+    if (!stuck(stall)) return {};
+    return Stop(StopReason::NoProgress, {params_.n_stop, params_.progress_eps, no_progress_wording_});
+  }
+
+  // Appends the tree path below `from` (exclusive) down to `to` to the plan, applying the
+  // shared stop rules. Returns false when the run finished.
+  bool commit_path(std::uint32_t from, std::uint32_t to) {
+    const std::vector<std::uint32_t> p = tree_.path(from, to);
+    for (std::size_t k = 1; k < p.size(); ++k)
+      if (!commit_state(tree_[p[k]].state, tree_[p[k]].stall, p[k])) return false;
+    return true;
+  }
+  // Appends one state (its stall count: consecutive no-progress transitions ending there)
+  // and checks it: the goal, the progress rule, the step cap. Returns false when the run
+  // finished.
+  bool commit_state(const State& s, std::uint8_t stall, std::uint32_t node) {
+    last_committed_node_ = node;
+    committed_.push_back(s);
+    committed_stall_.push_back(stall);
+    if (sink_) {
+      SearchEvent e;
+      e.kind = EventKind::StepCommitted;
+      e.node = node;
+      e.step_index = static_cast<int>(committed_.size() - 1);
+      sink_->on_event(std::move(e));
+    }
+    if (domain_.at_goal(s)) {
+      finish(StopReason::ReachedGoal);
+      return false;
+    }
+    if (Stop p = progress_stop(s, stall); p.reason != StopReason::None) {
+      finish(std::move(p));
+      return false;
+    }
+    if (static_cast<int>(committed_.size()) - 1 >= params_.step_cap) {
+      finish(StopReason::StepCap, {params_.step_cap, 0, {}});
+      return false;
+    }
+    return true;
+  }
+  // The start rule every configuration applies once it is set up.
+  void check_start() {
+    if (domain_.at_goal(committed_.back())) finish(StopReason::StartAtGoal);
+  }
+  bool node_cap_reached() const { return tree_.size() >= static_cast<std::size_t>(params_.max_nodes); }
+  Stop node_cap_stop() const { return Stop(StopReason::NodeCap, {params_.max_nodes, 0, {}}); }
+  void stop_at_node_cap() { finish(node_cap_stop()); }
+
+  void finish(StopReason reason, const StopDetail& detail = {}) { finish(Stop(reason, detail)); }
+  void finish(Stop stop) {
+    if (finished()) return;
+    stop_ = std::move(stop);
+    emit(EventKind::Finished, kNoNode);
   }
 
   std::uint32_t add_node(std::uint32_t parent, const State& s) {
@@ -155,56 +236,6 @@ protected:
     sink_->on_event(std::move(e));
   }
 
-  // Appends the tree path below `from` (exclusive) down to `to` to the plan, applying the
-  // shared stop rules. Returns false when the run finished.
-  bool commit_path(std::uint32_t from, std::uint32_t to) {
-    const std::vector<std::uint32_t> p = tree_.path(from, to);
-    for (std::size_t k = 1; k < p.size(); ++k)
-      if (!commit_state(tree_[p[k]].state, tree_[p[k]].stall, p[k])) return false;
-    return true;
-  }
-  // Appends one state (its stall count: consecutive no-progress transitions ending there).
-  bool commit_state(const State& s, std::uint8_t stall, std::uint32_t node) {
-    last_committed_node_ = node;
-    committed_.push_back(s);
-    committed_stall_.push_back(stall);
-    if (sink_) {
-      SearchEvent e;
-      e.kind = EventKind::StepCommitted;
-      e.node = node;
-      e.step_index = static_cast<int>(committed_.size() - 1);
-      sink_->on_event(std::move(e));
-    }
-    if (domain_.at_goal(s)) {
-      finish(SearchStatus::Goal, "reached the goal");
-      return false;
-    }
-    if (stuck(stall)) {
-      finish(SearchStatus::Stuck, std::to_string(params_.n_stop) + " consecutive transitions advanced less than " +
-                                      fmt(params_.progress_eps) + " m");
-      return false;
-    }
-    if (static_cast<int>(committed_.size()) - 1 >= params_.step_cap) {
-      finish(SearchStatus::Budget, "reached the step cap of " + std::to_string(params_.step_cap) + " transitions");
-      return false;
-    }
-    return true;
-  }
-  bool node_cap_reached() const { return tree_.size() >= static_cast<std::size_t>(params_.max_nodes); }
-
-  void finish(SearchStatus s, std::string reason) {
-    if (finished()) return;
-    status_ = s;
-    reason_ = std::move(reason);
-    emit(EventKind::Finished, kNoNode);
-  }
-  static std::string fmt(double v) {
-    std::string s = std::to_string(v);
-    while (s.size() > 1 && s.back() == '0') s.pop_back();
-    if (!s.empty() && s.back() == '.') s.pop_back();
-    return s;
-  }
-
   const D& domain_;
   Params params_;
   Rng rng_;
@@ -214,8 +245,9 @@ protected:
   std::uint32_t last_committed_node_ = kNoNode;
   std::vector<State> committed_;
   std::vector<std::uint8_t> committed_stall_;
-  SearchStatus status_ = SearchStatus::Running;
-  std::string reason_;
+  Stop stop_;
+  // How the N_stop message names ε (empty: "<ε> m"); the gaits say "the progress threshold".
+  std::string no_progress_wording_;
   std::uint64_t nodes_created_ = 0, rollouts_ = 0, iterations_ = 0;
   std::vector<State> scratch_;
 };
