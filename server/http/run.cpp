@@ -122,9 +122,10 @@ void Run::end_locked() {
   if (cancel_accepted && final_plan_.result.status != PlanStatus::Cancelled) {
     // The cancel came during the iteration that ended the run: it still ends cancelled
     // (the client was told its cancel was accepted); the plan is what that iteration left.
-    final_plan_.result.status = PlanStatus::Cancelled;
-    final_plan_.result.reason = "cancelled (during the iteration that would have ended the run: " +
-                                final_plan_.result.reason + ")";
+    PlanResult& r = final_plan_.result;
+    r.stop = StopReason::CancelledAtEnd;
+    r.status = stop_status(r.stop);
+    r.reason = stop_message(r.stop, {0, 0, r.reason});
   }
   final_root_ = run_->search_root() == kNoNode ? json(nullptr) : json(run_->search_root());
   auto plan_json = std::make_shared<const json>(io::plan_to_json(final_plan_));
