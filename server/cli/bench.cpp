@@ -43,8 +43,6 @@ struct Child {
 
 // Runs one job in this (child) process and writes its row as JSON to fd.
 [[noreturn]] void run_child(const Job& job, const PlanRequest& base, int fd) {
-  if (const char* crash = std::getenv("HEXPLAN_BENCH_CRASH"); crash && job.method == crash)
-    std::abort();  // test hook: proves a crashing run is recorded and the benchmark goes on
   PlanRequest rq = base;
   rq.method = *method_from_name(job.method);
   rq.seed = job.map_seed;
@@ -58,7 +56,7 @@ struct Child {
   r.method = job.method;
   r.status = status_name(plan.result.status);
   r.reason = plan.result.reason;
-  if (plan.result.status == PlanStatus::Budget && r.reason == "reached the time limit") r.status = "timeout";
+  if (plan.result.stop == StopReason::TimeLimit) r.status = "timeout";
   r.reached_goal = plan.result.reached_goal;
   r.advance = plan.result.advance;
   r.steps = plan.result.steps;

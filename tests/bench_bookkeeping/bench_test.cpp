@@ -6,6 +6,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
+#include <fcntl.h>
+#include <fstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -72,33 +78,88 @@ TEST(BenchReport, CsvHasTheDocumentedColumns) {
   EXPECT_EQ(bench_map_seed(1, 350, 7), 1350007u);
 }
 
+namespace {
+// The children of process `parent` (from /proc/*/stat: its fourth field is the ppid).
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string stat;
+    if (!std::getline(in, stat)) continue;
+    const auto close = stat.rfind(')');  // the command name may hold spaces
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    char state = 0;
+    long ppid = 0;
+    if (rest >> state >> ppid && ppid == parent) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+}  // namespace
+
 TEST(BenchCommand, RecordsCrashedAndTimedOutRunsAndGoesOn) {
-  const auto dir = std::filesystem::temp_directory_path() / "hexplan-bench-test";
+  const auto dir = std::filesystem::temp_directory_path() / ("hexplan-bench-test-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   const std::string bin = HEXPLAN_BINARY;
-  // wave crashes (test hook), tripod runs; 2 maps of 300 footholds.
-  ASSERT_EQ(run("HEXPLAN_BENCH_CRASH=wave " + bin + " bench --densities 300 --maps 2 --methods tripod,wave --jobs 2 --no-figures --out " +
-                dir.string() + " 2>/dev/null"),
-            0);
-  const auto csv = lines(io::read_file(dir / "runs.csv"));
-  ASSERT_EQ(csv.size(), 5u);
-  int crashed = 0, tripod = 0;
-  for (std::size_t k = 1; k < csv.size(); ++k) {
-    if (csv[k].find(",wave,crashed,false,") != std::string::npos &&
-        csv[k].find("killed by signal 6 (Aborted)") != std::string::npos)
-      ++crashed;
-    if (csv[k].find(",tripod,") != std::string::npos) ++tripod;
+  // A crashing run, made from outside (no hook in the shipped binary): the bench runs two
+  // standard-MCTS runs one at a time (slow by design, and bounded by a 3 s run limit); the
+  // test sends SIGSEGV to the first run's child process as soon as it exists. That run is
+  // recorded as crashed by signal 11, the other one runs to its own end.
+  const std::string out = dir.string();
+  std::vector<std::string> args = {bin, "bench", "--densities", "300", "--maps", "2", "--methods", "mcts", "--jobs", "1",
+                                   "--run-time-limit", "3", "--no-figures", "--out", out};
+  const pid_t bench = ::fork();
+  ASSERT_GE(bench, 0);
+  if (bench == 0) {
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 2);
+    ::execv(bin.c_str(), argv.data());
+    _exit(127);
   }
-  EXPECT_EQ(crashed, 2);
-  EXPECT_EQ(tripod, 2);
+  using Clock = std::chrono::steady_clock;
+  bool killed = false;
+  for (const auto until = Clock::now() + std::chrono::seconds(30); !killed && Clock::now() < until;) {
+    for (pid_t child : children_of(bench)) killed = killed || ::kill(child, SIGSEGV) == 0;
+    if (!killed) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  int status = 0;
+  pid_t waited = 0;
+  for (const auto until = Clock::now() + std::chrono::seconds(60); waited == 0 && Clock::now() < until;) {
+    waited = ::waitpid(bench, &status, WNOHANG);
+    if (waited == 0) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (waited == 0) {
+    ::kill(bench, SIGKILL);
+    ::waitpid(bench, &status, 0);
+    FAIL() << "the bench did not end within 60 s";
+  }
+  ASSERT_TRUE(killed) << "no child process of the bench was seen within 30 s";
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const auto csv = lines(io::read_file(dir / "runs.csv"));
+  ASSERT_EQ(csv.size(), 3u);  // header + 2 runs
+  int crashed = 0, other = 0, timeouts = 0;
+  for (std::size_t k = 1; k < csv.size(); ++k) {
+    if (csv[k].find(",mcts,timeout,") != std::string::npos) ++timeouts;
+    if (csv[k].find(",mcts,crashed,false,") != std::string::npos &&
+        csv[k].find("killed by signal 11 (Segmentation fault)") != std::string::npos)
+      ++crashed;
+    else if (csv[k].find(",mcts,") != std::string::npos && csv[k].find(",crashed,") == std::string::npos)
+      ++other;
+  }
+  EXPECT_EQ(crashed, 1);
+  EXPECT_EQ(other, 1);
   const auto summary = io::parse_json(io::read_file(dir / "summary.json"));
-  ASSERT_EQ(summary["cells"].size(), 2u);
-  EXPECT_EQ(summary["cells"][1]["method"], "wave");
-  EXPECT_EQ(summary["cells"][1]["failed"], 2);
-  EXPECT_EQ(summary["config"]["runs"], 4);
+  ASSERT_EQ(summary["cells"].size(), 1u);
+  EXPECT_EQ(summary["cells"][0]["method"], "mcts");
+  EXPECT_EQ(summary["cells"][0]["failed"], 1 + timeouts);  // a crashed or timed-out run is failed
+  EXPECT_EQ(summary["config"]["runs"], 2);
   const std::string md = io::read_file(dir / "summary.md");
   EXPECT_NE(md.find("## 300 footholds"), std::string::npos);
-  EXPECT_NE(md.find("| Wave gait | 2 | 0% | 0.00 | 0.00 | 0.000 | 0 | 2 |"), std::string::npos) << md;
 
   // A per-run time limit far below what Sliding-MCTS needs: recorded as timeout.
   ASSERT_EQ(run(bin + " bench --densities 350 --maps 1 --methods sliding-mcts --run-time-limit 0.001 --no-figures --out " +
@@ -108,6 +169,7 @@ TEST(BenchCommand, RecordsCrashedAndTimedOutRunsAndGoesOn) {
   ASSERT_EQ(csv2.size(), 2u);
   EXPECT_NE(csv2[1].find(",sliding-mcts,timeout,false,"), std::string::npos) << csv2[1];
   EXPECT_NE(csv2[1].find("reached the time limit"), std::string::npos) << csv2[1];
+  std::filesystem::remove_all(dir);
 }
 
 TEST(BenchCommand, RejectsBadOptions) {
