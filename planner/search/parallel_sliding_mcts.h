@@ -62,17 +62,7 @@ public:
     for (const auto& w : workers_) reach = std::max(reach, w->root_reach());
     std::vector<typename Worker::RootChild> merged;
     const SlideChoice choice = slide_choice(reach - this->domain_.advance(this->committed_.back()), prm.progress_eps, [&] {
-      for (const auto& children : children_)
-        for (const auto& c : children) {
-          auto it = std::find_if(merged.begin(), merged.end(), [&](const auto& m) { return m.state == c.state; });
-          if (it == merged.end()) {
-            merged.push_back(c);
-          } else {
-            it->candidate.value = std::max(it->candidate.value, c.candidate.value);
-            it->visits += c.visits;
-            it->candidate.dead_end = it->candidate.dead_end || c.candidate.dead_end;
-          }
-        }
+      merged = merge_root_children(children_);
       std::vector<SlideCandidate> out;
       for (const auto& m : merged) out.push_back(m.candidate);
       return out;
@@ -91,6 +81,26 @@ public:
     std::size_t size = 0;
     for (const auto& w : workers_) size += w->tree().size();
     if (size >= static_cast<std::size_t>(prm.max_nodes)) this->stop_at_node_cap();
+  }
+
+  // The workers' root children merged by state, in order of first appearance (worker by
+  // worker): the value is the maximum (as the backup does), the visits are summed, and a
+  // child is a dead end when any worker found it one.
+  static std::vector<typename Worker::RootChild> merge_root_children(
+      const std::vector<std::vector<typename Worker::RootChild>>& per_worker) {
+    std::vector<typename Worker::RootChild> merged;
+    for (const auto& children : per_worker)
+      for (const auto& c : children) {
+        auto it = std::find_if(merged.begin(), merged.end(), [&](const auto& m) { return m.state == c.state; });
+        if (it == merged.end()) {
+          merged.push_back(c);
+        } else {
+          it->candidate.value = std::max(it->candidate.value, c.candidate.value);
+          it->visits += c.visits;
+          it->candidate.dead_end = it->candidate.dead_end || c.candidate.dead_end;
+        }
+      }
+    return merged;
   }
 
 private:

@@ -2,6 +2,7 @@
 // two actions; the key's bit advances 1 m and keeps the state alive, the other makes no
 // progress and leads to a dead end (no actions). The only path to the goal is the key.
 #include "search/fast_mcts.h"
+#include "search/parallel_sliding_mcts.h"
 #include "search/sliding_mcts.h"
 #include "search/standard_mcts.h"
 #include "gait/transition.h"
@@ -214,6 +215,319 @@ TEST(SearchCore, AllDeadEndsMakeTheRunStuck) {
   EXPECT_EQ(sliding.status(), SearchStatus::Stuck);
   EXPECT_EQ(sliding.committed().back().pos, 2);  // the wall's children are dead ends
   EXPECT_EQ(sliding.reason(), "every child of the sliding root is a dead end");
+  EXPECT_EQ(sliding.stop().reason, StopReason::SlidingRootDeadEnds);
+  EXPECT_EQ(fast.stop().reason, StopReason::MasterBranchExhausted);
+}
+
+// ---- A fork: the rules of the core, with answers derived by hand.
+//
+// From the start (pos 0, depth 0) two actions: "live" advances 1 m, "dead" stays at pos 0
+// and has no action after it. From any live state below the start one action only: the
+// next live state, 1 m farther (0 m on a treadmill), up to a wall (no action there). The
+// goal is pos >= goal. step = 1 m for a live transition (0 for the dead one and the start);
+// margin = 0.1 m + 0.01 per m of pos (0.1 m for the dead state). So every rollout below
+// the start is deterministic: the only random draws are the start's two children.
+namespace {
+
+struct ForkState {
+  int pos = 0;
+  int depth = 0;
+  bool dead = false;
+  bool operator==(const ForkState& o) const { return pos == o.pos && depth == o.depth && dead == o.dead; }
+};
+
+class ForkDomain {
+public:
+  using State = ForkState;
+  explicit ForkDomain(int goal, int wall = 1 << 20, bool treadmill = false)
+      : goal_(goal), wall_(wall), treadmill_(treadmill) {}
+
+  void successors(const State& s, std::vector<State>& out) const {
+    out.clear();
+    if (s.dead || s.pos >= wall_ || at_goal(s)) return;
+    out.push_back({s.pos + (treadmill_ ? 0 : 1), s.depth + 1, false});
+    if (s.depth == 0 && !treadmill_) out.push_back({s.pos, 1, true});
+  }
+  bool rollout_step(const State& s, Rng& rng, State& next) const { return random_successor(*this, s, rng, next); }
+  double advance(const State& s) const { return s.pos; }
+  double step(const State& s) const { return s.depth > 0 && !s.dead ? 1.0 : 0.0; }
+  double margin(const State& s) const { return s.dead ? 0.1 : 0.1 + 0.01 * s.pos; }
+  bool at_goal(const State& s) const { return !s.dead && s.pos >= goal_; }
+  Vec2 position(const State& s) const { return {static_cast<double>(s.depth), 0.0}; }
+  int action_code(const State& s) const { return s.dead ? 1 : 0; }
+
+private:
+  int goal_, wall_;
+  bool treadmill_;
+};
+
+template <class Tree>
+std::uint32_t child_where(const Tree& tree, std::uint32_t parent, bool dead) {
+  for (std::uint32_t c = tree[parent].first_child; c != kNoNode; c = tree[c].next_sibling)
+    if (tree[c].state.dead == dead) return c;
+  return kNoNode;
+}
+
+}  // namespace
+
+TEST(StandardMcts, HorizonPassRuleAndItsPathIsCommittedAtOnce) {
+  const ForkDomain fork(8);
+  Params p;
+  p.sh = 2.0;
+  p.n_iter = 1000;
+  StandardMcts<ForkDomain> s(fork, p, 5, ForkState{}, nullptr);
+  // Iterations 1 and 2 expand the start's two children (in a random order). The live child
+  // (pos 1, 1 m < SH ahead) is not a horizon node; its rollout steps to pos 2, SH = 2 m
+  // ahead of the search root: a pass. The dead child's rollout has no action: no pass.
+  s.iterate();
+  s.iterate();
+  const auto& tree = s.tree();
+  const std::uint32_t live = child_where(tree, 0, false), dead = child_where(tree, 0, true);
+  ASSERT_NE(live, kNoNode);
+  ASSERT_NE(dead, kNoNode);
+  EXPECT_EQ(tree[live].visits, 1u);
+  EXPECT_DOUBLE_EQ(s.node_value(live), 1.0);  // X = N_pass / N_visit = 1 / 1
+  EXPECT_DOUBLE_EQ(s.node_value(dead), 0.0);  // 0 / 1
+  EXPECT_DOUBLE_EQ(s.node_value(0), 0.5);     // the root: 1 pass in 2 visits
+  EXPECT_EQ(s.committed().size(), 1u);
+  // Iteration 3: UCB at the root, both children once visited: 1 + C sqrt(2 ln 2) beats
+  // 0 + C sqrt(2 ln 2), so the live child; its only untried action reaches pos 2, SH ahead:
+  // a terminal horizon node that passes, and its path (2 transitions) is committed now.
+  s.iterate();
+  ASSERT_EQ(s.committed().size(), 3u);
+  EXPECT_EQ(s.committed()[1].pos, 1);
+  EXPECT_EQ(s.committed()[2].pos, 2);
+  EXPECT_FALSE(s.finished());
+}
+
+TEST(StandardMcts, CommitsTheMostVisitedRootChildAfterNIterIterations) {
+  const ForkDomain fork(8);
+  Params p;
+  p.sh = 20.0;  // beyond the goal: no horizon node, only the goal passes
+  p.n_iter = 3;
+  StandardMcts<ForkDomain> s(fork, p, 5, ForkState{}, nullptr);
+  // Iterations 1, 2: both start children, once each (the live one's rollout reaches the
+  // goal at pos 8: a pass; the dead one's: none). Iteration 3: UCB picks the live child
+  // (X 1 against 0, equal visits), expands pos 2, whose rollout reaches the goal: a pass.
+  // After N_iter = 3 iterations: live 2 visits, dead 1: the live child is committed.
+  for (int i = 0; i < 3; ++i) s.iterate();
+  const auto& tree = s.tree();
+  const std::uint32_t live = child_where(tree, 0, false), dead = child_where(tree, 0, true);
+  EXPECT_EQ(tree[live].visits, 2u);
+  EXPECT_EQ(tree[dead].visits, 1u);
+  EXPECT_DOUBLE_EQ(s.node_value(0), 2.0 / 3.0);  // 2 passes in 3 visits
+  ASSERT_EQ(s.committed().size(), 2u);           // one transition: the most-visited child
+  EXPECT_EQ(s.committed().back().pos, 1);
+  EXPECT_FALSE(s.committed().back().dead);
+}
+
+TEST(SlidingMcts, JOfAKnownNodeAndTheMaxBackup) {
+  const ForkDomain fork(20);
+  Params p;
+  p.n_samp = 100;
+  p.n_sim_steps = 3;
+  p.w_sim_step = 3;
+  p.w_step_exp = 2;
+  p.w_margin_exp = 5;
+  p.w_dis_to_par = 0.5;
+  SlidingMcts<ForkDomain> s(fork, p, 3, ForkState{}, nullptr);
+  s.iterate();
+  s.iterate();
+  const auto& tree = s.tree();
+  const std::uint32_t live = child_where(tree, 0, false), dead = child_where(tree, 0, true);
+  ASSERT_NE(live, kNoNode);
+  ASSERT_NE(dead, kNoNode);
+  // The live child (pos 1): a rollout of N_SimStepNum = 3 steps ends at pos 4, so
+  //   J_SimStepL  = (4 - 1) / 3 = 1
+  //   J_StepExp   = (0 (root) + 1) / 2 = 0.5
+  //   J_marginExp = (0.10 + 0.11) / 2 = 0.105
+  //   J_disToPar  = 1
+  //   J = 3 * 1 + 2 * 0.5 + 5 * 0.105 + 0.5 * 1 = 5.025
+  const double j_live = 5.025;
+  // The dead child: no rollout step, no step: J = 5 * (0.10 + 0.10) / 2 = 0.5.
+  const double j_dead = 0.5;
+  EXPECT_NEAR(tree[live].value, j_live, 1e-12);
+  EXPECT_NEAR(tree[dead].value, j_dead, 1e-12);
+  // Max backup: the root keeps the larger score, over its 2 visits.
+  EXPECT_NEAR(tree[0].value, std::max(j_live, j_dead), 1e-12);
+  EXPECT_EQ(tree[0].visits, 2u);
+  // Sample 3: UCB picks the live child (5.025 > 0.5, equal visits) and expands pos 2; its
+  // rollout ends at pos 5: J = 3 * (5 - 2) / 3 + 2 * (0 + 1 + 1) / 3 + 5 * (0.10 + 0.11 +
+  // 0.12) / 3 + 0.5 * 1 = 3 + 4/3 + 0.55 + 0.5. The live child and the root keep this
+  // maximum (a mean would give (5.025 + 5.3833) / 2 for the live child).
+  s.iterate();
+  const double j_grandchild = 3 + 4.0 / 3.0 + 0.55 + 0.5;
+  const std::uint32_t grandchild = tree[live].first_child;
+  ASSERT_NE(grandchild, kNoNode);
+  EXPECT_NEAR(tree[grandchild].value, j_grandchild, 1e-12);
+  EXPECT_NEAR(tree[live].value, j_grandchild, 1e-12);
+  EXPECT_EQ(tree[live].visits, 2u);
+  EXPECT_NEAR(tree[0].value, j_grandchild, 1e-12);
+  EXPECT_EQ(tree[0].visits, 3u);
+}
+
+TEST(RootParallelSlidingMcts, MergeKeepsTheMaximumSumsVisitsAndSkipsDeadEnds) {
+  using Parallel = ParallelSlidingMcts<ForkDomain>;
+  using Child = SlidingMcts<ForkDomain>::RootChild;
+  const ForkState a{1, 1, false}, b{0, 1, true}, c{2, 1, false};
+  // Tree 1: a (J 0.5, 3 visits), b (0.9, 2). Tree 2: b (0.2, 4), a (1.2, 1), c (2.0, 1,
+  // a dead end in tree 2).
+  const std::vector<std::vector<Child>> per_tree = {
+      {{a, {0.5, false}, 3}, {b, {0.9, false}, 2}},
+      {{b, {0.2, false}, 4}, {a, {1.2, false}, 1}, {c, {2.0, true}, 1}},
+  };
+  const std::vector<Child> merged = Parallel::merge_root_children(per_tree);
+  // In order of first appearance: a (max 1.2, 4 visits), b (max 0.9, 6 visits), c (dead).
+  ASSERT_EQ(merged.size(), 3u);
+  EXPECT_EQ(merged[0].state, a);
+  EXPECT_DOUBLE_EQ(merged[0].candidate.value, 1.2);
+  EXPECT_EQ(merged[0].visits, 4u);
+  EXPECT_EQ(merged[1].state, b);
+  EXPECT_DOUBLE_EQ(merged[1].candidate.value, 0.9);
+  EXPECT_EQ(merged[1].visits, 6u);
+  EXPECT_TRUE(merged[2].candidate.dead_end);
+  // The sliding decision: c has the highest value but is a dead end; a (1.2) beats b (0.9).
+  std::vector<SlideCandidate> cands;
+  for (const Child& m : merged) cands.push_back(m.candidate);
+  const SlideChoice choice = slide_choice(1.0, 0.01, [&] { return cands; });
+  EXPECT_EQ(choice.index, 0);
+  EXPECT_EQ(choice.stop.reason, StopReason::None);
+}
+
+TEST(SlidingMcts, SlideChoiceStopsForWantOfProgressOrOfALiveChild) {
+  bool asked = false;
+  const SlideChoice slow = slide_choice(0.004, 0.01, [&] {
+    asked = true;
+    return std::vector<SlideCandidate>{};
+  });
+  EXPECT_EQ(slow.stop.reason, StopReason::RolloutNoProgress);
+  EXPECT_EQ(slow.stop.message, "the farthest rollout from the sliding root got only 0.004 m ahead");
+  EXPECT_FALSE(asked);  // the children are not looked at (their dead-end check expands them)
+  const SlideChoice dead = slide_choice(1.0, 0.01, [] { return std::vector<SlideCandidate>{{3.0, true}}; });
+  EXPECT_EQ(dead.stop.reason, StopReason::SlidingRootDeadEnds);
+  const SlideChoice none = slide_choice(1.0, 0.01, [] { return std::vector<SlideCandidate>{}; });
+  EXPECT_EQ(none.stop.reason, StopReason::NoFeasibleAction);
+  EXPECT_EQ(none.stop.message, "no non-null feasible action");
+}
+
+namespace {
+// Every MCTS configuration on one domain (root-parallel Sliding with two trees).
+template <class F>
+void for_each_configuration(const ForkDomain& fork, const Params& p, F&& check) {
+  {
+    StandardMcts<ForkDomain> s(fork, p, 1, ForkState{}, nullptr);
+    check("standard", s);
+  }
+  {
+    FastMcts<ForkDomain> s(fork, p, 1, ForkState{}, nullptr);
+    check("fast", s);
+  }
+  {
+    SlidingMcts<ForkDomain> s(fork, p, 1, ForkState{}, nullptr);
+    check("sliding", s);
+  }
+  {
+    ParallelSlidingMcts<ForkDomain> s({&fork, &fork}, p, 1, ForkState{}, nullptr);
+    check("parallel-sliding", s);
+  }
+}
+Params fork_params() {
+  Params p;
+  p.sh = 1.0;      // standard: the live child is a horizon node
+  p.n_samp = 6;    // sliding: a decision every 6 samples
+  p.n_iter = 6;
+  p.progress_eps = 0.01;
+  p.n_stop = 3;
+  return p;
+}
+}  // namespace
+
+TEST(StopReasons, EveryConfigurationReachesTheGoal) {
+  // Goal at pos 4: each configuration commits the 4 live transitions and stops there.
+  const ForkDomain fork(4);
+  for_each_configuration(fork, fork_params(), [](const char* name, SearchRun<ForkDomain>& s) {
+    run_to_end(s);
+    EXPECT_EQ(s.stop().reason, StopReason::ReachedGoal) << name << ": " << s.reason();
+    EXPECT_EQ(s.status(), PlanStatus::Goal) << name;
+    EXPECT_EQ(s.reason(), "reached the goal") << name;
+    EXPECT_EQ(s.committed().size(), 5u) << name;
+  });
+  const ForkDomain at_start(0);
+  for_each_configuration(at_start, fork_params(), [](const char* name, SearchRun<ForkDomain>& s) {
+    EXPECT_TRUE(s.finished()) << name;
+    EXPECT_EQ(s.stop().reason, StopReason::StartAtGoal) << name;
+    EXPECT_EQ(s.reason(), "the start is at the goal") << name;
+  });
+}
+
+TEST(StopReasons, EveryConfigurationStopsAtTheStepCap) {
+  // The goal 50 m away, step_cap 3: every configuration commits live transitions only (the
+  // dead child is a dead end), so the plan ends after 3 of them with status budget.
+  // (Fast-MCTS: its first rollout is capped at 3 - 1 steps below the live child, so the
+  // master branch ends at depth 3; the backtracking then finds every node expanded and
+  // commits it, and the third commit meets the cap first.)
+  const ForkDomain fork(50);
+  Params p = fork_params();
+  p.step_cap = 3;
+  for_each_configuration(fork, p, [](const char* name, SearchRun<ForkDomain>& s) {
+    run_to_end(s);
+    EXPECT_EQ(s.stop().reason, StopReason::StepCap) << name << ": " << s.reason();
+    EXPECT_EQ(s.status(), PlanStatus::Budget) << name;
+    EXPECT_EQ(s.reason(), "reached the step cap of 3 transitions") << name;
+    EXPECT_EQ(s.committed().size(), 4u) << name;
+    EXPECT_EQ(s.committed().back().pos, 3) << name;
+  });
+}
+
+TEST(StopReasons, TheNodeCapStopsFastAndSlidingMcts) {
+  // A wall at pos 5 (no action there), the goal beyond it.
+  const ForkDomain fork(50, 5);
+  Params p = fork_params();
+  p.n_samp = 100;
+  p.max_nodes = 3;
+  // Sliding: the start plus one node per sample: 3 nodes after 2 samples, no decision yet.
+  SlidingMcts<ForkDomain> sliding(fork, p, 1, ForkState{}, nullptr);
+  run_to_end(sliding);
+  EXPECT_EQ(sliding.stop().reason, StopReason::NodeCap);
+  EXPECT_EQ(sliding.reason(), "reached the node cap of 3 nodes");
+  EXPECT_EQ(sliding.iterations(), 2u);
+  EXPECT_EQ(sliding.committed().size(), 1u);
+  // Fast: the first iteration adds the 2 start children and the live child's rollout to the
+  // wall as the master branch (pos 2..5, 4 nodes): 7 >= 3 nodes. The master branch (5
+  // transitions) is committed, then the run stops with the node cap.
+  FastMcts<ForkDomain> fast(fork, p, 1, ForkState{}, nullptr);
+  fast.iterate();
+  EXPECT_EQ(fast.stop().reason, StopReason::NodeCap);
+  EXPECT_EQ(fast.status(), PlanStatus::Budget);
+  EXPECT_EQ(fast.tree().size(), 7u);
+  EXPECT_EQ(fast.committed().size(), 6u);
+  EXPECT_EQ(fast.committed().back().pos, 5);
+  // Standard MCTS's node cap ends a search (its tree is rebuilt at every commit), not the run.
+}
+
+TEST(StopReasons, NStopTransitionsWithoutProgress) {
+  // A treadmill: one action everywhere, advancing 0 m. Standard MCTS (nothing ever passes)
+  // commits the only child after N_iter = 6 iterations of each search; the stall count of
+  // the committed states is 1, 2, 3, and N_stop = 3 stops the run at the third.
+  const ForkDomain treadmill(50, 1 << 20, true);
+  const Params p = fork_params();
+  StandardMcts<ForkDomain> standard(treadmill, p, 1, ForkState{}, nullptr);
+  run_to_end(standard);
+  EXPECT_EQ(standard.stop().reason, StopReason::NoProgress);
+  EXPECT_EQ(standard.status(), PlanStatus::Stuck);
+  EXPECT_EQ(standard.reason(), "3 consecutive transitions advanced less than 0.01 m");
+  EXPECT_EQ(standard.committed().size(), 4u);
+  // Sliding-MCTS never commits there: its rollouts get 0 m ahead of the sliding root.
+  SlidingMcts<ForkDomain> sliding(treadmill, p, 1, ForkState{}, nullptr);
+  run_to_end(sliding);
+  EXPECT_EQ(sliding.stop().reason, StopReason::RolloutNoProgress);
+  EXPECT_EQ(sliding.reason(), "the farthest rollout from the sliding root got only 0 m ahead");
+  // Fast-MCTS: the one rollout gets no farther than the start, so no master branch; the
+  // root is expanded: nothing left to backtrack to.
+  FastMcts<ForkDomain> fast(treadmill, p, 1, ForkState{}, nullptr);
+  run_to_end(fast);
+  EXPECT_EQ(fast.stop().reason, StopReason::MasterBranchExhausted);
+  EXPECT_EQ(fast.committed().size(), 1u);
 }
 
 TEST(Tree, AMillionHexapodNodesFitIn512MiB) {
