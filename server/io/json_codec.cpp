@@ -439,6 +439,7 @@ json state_to_json(const StateRecord& s) {
 
 json result_to_json(const PlanResult& r) {
   return {{"status", status_name(r.status)},
+          {"stop", stop_code(r.stop)},
           {"reason", r.reason},
           {"reached_goal", r.reached_goal},
           {"advance", r.advance},
@@ -509,6 +510,10 @@ Plan plan_from_json(const json& j) {
       const std::string st = s->get<std::string>();
       for (PlanStatus cand : {PlanStatus::Goal, PlanStatus::Stuck, PlanStatus::Budget, PlanStatus::Cancelled, PlanStatus::Running})
         if (st == status_name(cand)) p.result.status = cand;
+    }
+    if (auto s = r.find("stop"); s != r.end()) {  // absent in plans written before it existed: "none"
+      if (!s->is_string() || !stop_from_code(s->get<std::string>(), p.result.stop))
+        throw InputError("result.stop", "must be a stop code such as \"reached_goal\" or \"time_limit\" (docs/api.md)");
     }
     if (auto s = r.find("reason"); s != r.end() && s->is_string()) p.result.reason = s->get<std::string>();
     if (auto g = r.find("reached_goal"); g != r.end()) {

@@ -140,6 +140,26 @@ TEST(PlanCodec, ANonBooleanReachedGoalNamesTheField) {
   EXPECT_TRUE(io::plan_from_json(j).result.reached_goal);
 }
 
+// result.stop: the stop reason's code, read back; an unknown code names the field; a plan
+// written before the field existed reads as "none".
+TEST(PlanCodec, ResultStopIsTheStopReasonsCode) {
+  PlanRequest rq;
+  rq.map = io::load_map("flat");
+  rq.method = Method::Tripod;
+  rq.params.step_cap = 2;  // flat's goal is 8 m away; 2 steps (each < 2 x 0.86 m) stop at the cap
+  json j = io::plan_to_json(make_plan(rq));
+  EXPECT_EQ(j["result"]["stop"], "step_cap");
+  EXPECT_EQ(io::plan_from_json(j).result.stop, StopReason::StepCap);
+  j["result"]["stop"] = "time_limit";
+  EXPECT_EQ(io::plan_from_json(j).result.stop, StopReason::TimeLimit);
+  for (const json& bad : {json("tired"), json(3)}) {
+    j["result"]["stop"] = bad;
+    EXPECT_NE(error_of([&] { io::plan_from_json(j); }).find("result.stop"), std::string::npos) << bad.dump();
+  }
+  j["result"].erase("stop");
+  EXPECT_EQ(io::plan_from_json(j).result.stop, StopReason::None);
+}
+
 TEST(Maps, BuiltInMapsLoadAndRandomFieldsExpand) {
   const std::vector<std::string> names = io::builtin_map_names();
   const std::vector<std::string> expected = {"bricks", "flat", "hole", "random-300", "random-350", "random-400",
