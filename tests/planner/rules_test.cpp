@@ -473,3 +473,22 @@ TEST(Rules, NodeCapStopsSlidingMctsWithStatusBudget) {
   EXPECT_EQ(p.states.size(), 1u);
   EXPECT_EQ(p.result.nodes, 50u);
 }
+
+TEST(PeriodicGaits, TheGaitsStopByTheRunInterfacesRules) {
+  // The goal 8 m away, step_cap 3: no gait gets there in 3 transitions (a step is at most
+  // the workspace sector's diameter, 2 x 0.86 m: 3 steps < 5.2 m), so each stops at the cap.
+  for (Method m : {Method::Tripod, Method::Wave, Method::FreeGait}) {
+    const Plan p = make_plan(periodic_request(m, Vec2(8, 0), 3));
+    EXPECT_EQ(p.result.stop, StopReason::StepCap) << method_info(m).name << ": " << p.result.reason;
+    EXPECT_EQ(p.result.status, PlanStatus::Budget);
+    EXPECT_EQ(p.result.reason, "reached the step cap of 3 transitions");
+    EXPECT_EQ(p.states.size(), 4u);
+  }
+  // The goal 0.3 m to the left: the tripod's first step is 0.36 m (derived in
+  // PeriodicGaits.TripodStartsWithTheTripodOfTheLongerStep), so it reaches the goal with its
+  // first transition.
+  const Plan tripod = make_plan(periodic_request(Method::Tripod, Vec2(0, 0.3), 10));
+  EXPECT_EQ(tripod.result.stop, StopReason::ReachedGoal) << tripod.result.reason;
+  EXPECT_EQ(tripod.result.status, PlanStatus::Goal);
+  EXPECT_EQ(tripod.states.size(), 2u);
+}

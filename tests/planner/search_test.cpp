@@ -6,7 +6,6 @@
 #include "search/sliding_mcts.h"
 #include "search/standard_mcts.h"
 #include "gait/transition.h"
-#include "plan/planner.h"
 
 #include <gtest/gtest.h>
 
@@ -545,40 +544,4 @@ TEST(Tree, AMillionHexapodNodesFitIn512MiB) {
   EXPECT_LT(tree.bytes(), 512u << 20);
   EXPECT_EQ(tree[9].parent, 1u);
   EXPECT_EQ(tree[1].children, 8);
-}
-
-namespace {
-// A flat 0.1 m grid around the start, the goal along `goal` (as in rules_test.cpp).
-PlanRequest flat_request(Method method, const Vec2& goal, int step_cap) {
-  PlanRequest req;
-  req.map.goal = goal;
-  req.map.bounds = Bounds{-10, 10, -10, 10};
-  Shape r;
-  r.min = Vec2(std::min(0.0, goal.x()) - 3, std::min(0.0, goal.y()) - 3);
-  r.max = Vec2(std::max(0.0, goal.x()) + 3, std::max(0.0, goal.y()) + 3);
-  req.map.regions.push_back(r);
-  req.map.resolution = 0.1;
-  req.method = method;
-  req.params.step_cap = step_cap;
-  return req;
-}
-}  // namespace
-
-TEST(StopReasons, TheGaitsStopByTheSameRules) {
-  // The goal 8 m away, step_cap 3: no gait gets there in 3 transitions (a step is at most
-  // the workspace sector's diameter, 2 x 0.86 m: 3 steps < 5.2 m), so each stops at the cap.
-  for (Method m : {Method::Tripod, Method::Wave, Method::FreeGait}) {
-    const Plan p = make_plan(flat_request(m, Vec2(8, 0), 3));
-    EXPECT_EQ(p.result.stop, StopReason::StepCap) << method_info(m).name << ": " << p.result.reason;
-    EXPECT_EQ(p.result.status, PlanStatus::Budget);
-    EXPECT_EQ(p.result.reason, "reached the step cap of 3 transitions");
-    EXPECT_EQ(p.states.size(), 4u);
-  }
-  // The goal 0.3 m to the left: the tripod's first step is 0.36 m (derived in
-  // rules_test.cpp, PeriodicGaits.TripodStartsWithTheTripodOfTheLongerStep), so it reaches
-  // the goal with its first transition.
-  const Plan tripod = make_plan(flat_request(Method::Tripod, Vec2(0, 0.3), 10));
-  EXPECT_EQ(tripod.result.stop, StopReason::ReachedGoal) << tripod.result.reason;
-  EXPECT_EQ(tripod.result.status, PlanStatus::Goal);
-  EXPECT_EQ(tripod.states.size(), 2u);
 }
