@@ -122,6 +122,23 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     }
     sm_bound += 1e-9;
   }
+  // With sway (the extended model, docs/model.md §6.3/§7.2) the margin term is taken in the
+  // polygon that will carry the COG when the next leg lifts: the feet on the ground after
+  // landing without R, the support leg of least KM along MD at the new pose (a broken leg
+  // still on the ground first: it lifts at the first chance, §7.3). The recorded margin is
+  // still SM over every foot on the ground.
+  int next_lift = -1;
+  if (headings_.size() > 1 && leg_count(down) > 3) {
+    double least = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kLegs; ++i) {
+      if (!has_leg(s, i)) continue;
+      const double km = has_leg(x.broken, i) ? -1.0 : workspace(i, next.body).exit_distance(by_leg[i], back);
+      if (km < least) {
+        least = km;
+        next_lift = i;
+      }
+    }
+  }
   while (true) {
     bool distinct = true;
     double km_sum = 0;
@@ -139,9 +156,19 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
         if (has_leg(down, i)) pts[n++] = by_leg[i];
       // The COG is inside the support polygon (SM_s >= BM_min at the new pose), so with the
       // feet in leg order around it the star-shaped pass applies.
-      const double sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body)
-                                               : hull_margin(pts.data(), n, next.body);
-      const double score = params_.w_km * mean_km + params_.w_sm * sm;
+      double sm, sm_score;
+      if (next_lift < 0) {
+        sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body) : hull_margin(pts.data(), n, next.body);
+        sm_score = sm;
+      } else {
+        std::array<Vec2, kLegs> rest;
+        int m = 0;
+        for (int i = 0; i < kLegs; ++i)
+          if (has_leg(down, i) && i != next_lift) rest[m++] = by_leg[i];
+        sm_score = hull_margin(rest.data(), m, next.body);
+        sm = hull_margin(pts.data(), n, next.body);
+      }
+      const double score = params_.w_km * mean_km + params_.w_sm * sm_score;
       // Insert into the sorted top list (strictly better moves ahead).
       int pos = n_best;
       while (pos > 0 && score > best[pos - 1].score) --pos;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace hexplan {
@@ -51,6 +52,125 @@ bool TransitionModel::is_better_placement(const HexState& x, const HexState& y, 
   if (y.contact() & ~x.contact() & swing) return true;  // a held-up leg lands
   return foothold_score(y, swing) >= foothold_score(x, swing) + params_.progress_eps;
 }
+
+namespace {
+// The expert's support-state score at y for its rule 1 (docs/model.md §8.2): the largest
+// advance MS_s cos h among the feasible support states that advance >= progress_eps (0 when
+// none does), and whether y is alive: some support state advances, or one lifts y's working
+// ground leg of least KM (the leg the walk needs to swing next; lower number on ties).
+struct NextStep {
+  double advance = 0;
+  bool alive = false;
+};
+
+NextStep next_step_at(const TransitionModel& model, const HexState& y, std::vector<SupportOption>& options) {
+  model.feasible_supports(y, options);
+  const Params& p = model.params();
+  NextStep r;
+  double best = -std::numeric_limits<double>::infinity();
+  for (const SupportOption& o : options) {
+    const double adv = o.max_step * std::cos(o.heading);
+    if (adv < p.progress_eps) continue;
+    r.alive = true;
+    const double f = p.w_step * adv + p.w_margin * o.cog_margin;
+    if (f > best) {
+      best = f;
+      r.advance = adv;
+    }
+  }
+  r.alive = false;
+  std::array<double, kLegs> km;
+  double least = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < kLegs; ++i) {
+    km[i] = std::numeric_limits<double>::infinity();
+    if (y.foot[i] == kNoFoothold || has_leg(y.broken, i)) continue;
+    km[i] = model.kinematic_margin(y, i);
+    least = std::min(least, km[i]);
+  }
+  r.alive = true;
+  for (int i = 0; i < kLegs; ++i) {
+    if (!(km[i] <= least + p.progress_eps)) continue;  // a next leg to swing
+    bool liftable = false;
+    for (const SupportOption& o : options) liftable = liftable || !has_leg(o.support, i);
+    r.alive = r.alive && liftable;
+  }
+  return r;
+}
+// Re-placement towards the next lift (docs/model.md §7.2): for each feasible support state
+// that swings exactly one working leg j on the ground, j is put down again with the body
+// staying, at the foothold of its workspace with the largest  ω_L · KM_j + ω_M · SM',
+// where SM' is the COG's margin in the polygon of the feet on the ground without R, the
+// working ground leg other than j of least KM along MD (lower number on ties): the leg the
+// walk must lift next. It is offered when that score beats j's current foothold by at
+// least progress_eps. Ties keep the first foothold in the terrain's query order.
+void next_lift_placements(const TransitionModel& model, const HexState& x, const std::vector<SupportOption>& options,
+                          std::vector<HexState>& out, std::vector<FootholdId>& ids) {
+  const Params& p = model.params();
+  const Terrain& terrain = model.terrain();
+  const LegMask ground = x.contact();
+  const Vec2 back = -model.motion_direction(x.body);
+  std::array<double, kLegs> km{};
+  for (int i = 0; i < kLegs; ++i) km[i] = model.kinematic_margin(x, i);
+  for (const SupportOption& o : options) {
+    const LegMask swing = static_cast<LegMask>(ground & ~o.support);
+    if (leg_count(swing) != 1 || (swing & x.broken)) continue;
+    int j = 0;
+    while (!has_leg(swing, j)) ++j;
+    int r = -1;
+    for (int i = 0; i < kLegs; ++i)
+      if (i != j && has_leg(ground, i) && !has_leg(x.broken, i) && (r < 0 || km[i] < km[r])) r = i;
+    if (r < 0) continue;
+    std::array<Vec2, kLegs> pts;
+    int n = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (i != j && i != r && has_leg(ground, i)) pts[n++] = terrain.foothold(x.foot[i]);
+    if (n + 1 < 3) continue;
+    auto score = [&](const Vec2& q, double kmq) {
+      pts[n] = q;
+      return p.w_km * kmq + p.w_sm * hull_margin(pts.data(), n + 1, x.body);
+    };
+    const double now = score(terrain.foothold(x.foot[j]), km[j]);
+    const AnnularSector ws = model.workspace(j, x.body);
+    ids.clear();
+    terrain.query(ws, ids);
+    FootholdId best_id = kNoFoothold;
+    double best = now + p.progress_eps;
+    for (FootholdId id : ids) {
+      bool occupied = false;
+      for (int i = 0; i < kLegs; ++i) occupied = occupied || (has_leg(ground, i) && x.foot[i] == id);
+      if (occupied) continue;
+      const Vec2& q = terrain.foothold(id);
+      const double sc = score(q, ws.exit_distance(q, back));
+      if (sc >= best && (best_id == kNoFoothold || sc > best)) {
+        best = sc;
+        best_id = id;
+      }
+    }
+    if (best_id == kNoFoothold) continue;
+    HexState y = x;
+    y.foot[j] = best_id;
+    y.support = o.support;
+    y.step = 0;
+    y.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
+    y.broken = model.faults().at(y.index);
+    y.replaced = true;
+    n = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(ground, i)) pts[n++] = terrain.foothold(y.foot[i]);
+    y.margin = hull_margin(pts.data(), n, y.body);
+    if (!model.is_null(x, y)) out.push_back(y);
+  }
+}
+
+// The extended expert's candidate actions at x: the MCTS action space plus the
+// re-placements towards the next lift.
+void expert_candidates(const TransitionModel& model, const HexState& x, std::vector<HexState>& out,
+                       std::vector<SupportOption>& options, std::vector<FootholdId>& ids) {
+  model.successors(x, out);
+  model.feasible_supports(x, options);
+  next_lift_placements(model, x, options, out, ids);
+}
+}  // namespace
 
 bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
   auto& options = scratch_options_;
@@ -106,6 +226,57 @@ bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
       if (try_option(options[order[k]])) return true;
   }
   return false;
+}
+
+bool TransitionModel::free_gait_step(const HexState& x, HexState& next) const {
+  if (headings_.size() < 2 || !x.broken) return expert_step(x, next);
+  // The free gait of the extended model (docs/model.md §8.2, with sway): a beam look-ahead
+  // of kDepth transitions over the expert's candidate actions (the MCTS action space plus
+  // the re-placements towards the next lift). A state z reached from x is scored by
+  //   J(z) = ω1 · (advance of z - advance of x + A(z)) + ω2 · SM(z),
+  // A(z) the advance of the expert's rule-1 step at z; z is alive when the next legs to
+  // swing (the working ground legs of least KM) can each be lifted by a feasible support
+  // state. Each level keeps the kBeam best states (alive first, then J; ties keep the
+  // earlier candidate). The action taken is the first of the path to the best alive state
+  // of the deepest level that has one (else the best first action).
+  constexpr int kDepth = 4, kBeam = 30;
+  struct Node {
+    HexState state;
+    int root;  // index of the first action on its path
+    bool alive;
+    double score;
+  };
+  std::vector<HexState> cand;
+  std::vector<SupportOption> options;
+  std::vector<FootholdId> ids;
+  std::vector<Node> beam{{x, -1, true, 0}}, level;
+  std::vector<HexState> first;
+  std::vector<Node> keep;  // the best alive node so far (of the deepest level that had one)
+  auto better = [](const Node& a, const Node& b) {
+    if (a.alive != b.alive) return a.alive;
+    return a.score > b.score + 1e-12;
+  };
+  for (int depth = 0; depth < kDepth && !beam.empty(); ++depth) {
+    level.clear();
+    for (const Node& b : beam) {
+      expert_candidates(*this, b.state, cand, options, ids);
+      for (const HexState& z : cand) {
+        const NextStep n = next_step_at(*this, z, options);
+        const int root = depth == 0 ? static_cast<int>(first.size()) : b.root;
+        if (depth == 0) first.push_back(z);
+        level.push_back({z, root, n.alive,
+                         params_.w_step * (z.advance - x.advance + n.advance) + params_.w_margin * z.margin});
+      }
+    }
+    if (level.empty()) break;
+    std::stable_sort(level.begin(), level.end(), better);
+    if (level.size() > static_cast<std::size_t>(kBeam)) level.resize(kBeam);
+    if (level[0].alive || keep.empty()) keep.assign(1, level[0]);
+    beam = level;
+  }
+  if (first.empty()) return false;
+  next = first[keep.empty() ? 0 : keep[0].root];
+  return true;
 }
 
 bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) const {

@@ -151,6 +151,11 @@ public:
   // One step of the free fault-tolerant gait (the expert). False when no non-null
   // feasible action exists.
   bool expert_step(const HexState& x, HexState& next) const;
+  // One step of the free gait method (docs/model.md §8.2): expert_step, except with sway
+  // while a leg is broken, where it is the look-ahead over the expert's candidate actions
+  // (re-placements towards the next lift included). Too costly for a rollout policy, which
+  // keeps expert_step.
+  bool free_gait_step(const HexState& x, HexState& next) const;
   // One step chosen uniformly at random from the action space, without building it. The
   // re-placement moves of §7.2 are tree actions only: a rollout draws among the body moves
   // (and the paper's MS_s = 0 steps), which keeps a rollout step as cheap as the paper's.

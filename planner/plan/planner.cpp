@@ -176,7 +176,7 @@ struct PlanRun::Impl {
     HexState next;
     ++iterations;
     if (method == Method::FreeGait) {
-      if (!model.expert_step(cur, next)) return stop(PlanStatus::Stuck, "no non-null feasible action");
+      if (!model.free_gait_step(cur, next)) return stop(PlanStatus::Stuck, "no non-null feasible action");
     } else {
       LegMask support;
       if (method == Method::Tripod) {
