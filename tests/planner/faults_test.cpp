@@ -354,3 +354,88 @@ TEST(ContinuePlan, AFootOffEveryFootholdIsRefused) {
     EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
   }
 }
+
+TEST(NextLiftFootholds, TheExtendedScoreLandsAFootWhereTheNextLiftNeedsIt) {
+  // L3 is up (broken at the start, fault_standing 0); the body at the origin, MD = +x. The
+  // feet: L1 (0.9353, 0.54), L2 (0, 1.08), L6 (0.9353, -0.54) at their nominal footholds,
+  // L4 far back at (-1.2, -0.4), L5 on A = (0, -1.08). L5 swings with support L1 L2 L4 L6,
+  // the body staying, and may land on A or B = (-0.1, -1.17), the only footholds in its
+  // workspace (every other point is > 0.86 m from its coxa end (0, -0.58)).
+  //  KM along +x (the foot moves by -x in its sector of radius 0.2-0.86 and +-45 degrees):
+  //   A, (0, -0.5) from L5's coxa end: reaches the -135 degree edge at x = -0.5: 0.5 m.
+  //   B, (-0.1, -0.59): reaches it at x = -0.59: 0.49 m.
+  //   L4, (-0.6977, -0.11) from its coxa end (-0.5023, -0.29): the outer radius when
+  //   (0.6977 + t)^2 + 0.11^2 = 0.86^2, t = 0.155 m; L1 and L6 0.366 m (the 75 degree
+  //   edge), L2 0.5 m. So R, the support leg of least KM, is L4.
+  //  The paper's score 0.7 KM + 0.3 SM: SM over all five feet is bound by the edge L2-L4
+  //   for either landing, 1.296 / sqrt(1.2^2 + 1.48^2) = 0.6802 m; A's larger KM wins.
+  //  The extended score takes SM' in the polygon without L4 (L1 L2 L5 L6), bound by the
+  //   edge L2-L5: through A it is the line x = 0 through the COG, SM' = 0: 0.7 * 0.5 = 0.35;
+  //   through B its distance from the COG is 0.1 * 1.08 / |(-0.1, -2.25)| = 0.04795 m:
+  //   0.7 * 0.49 + 0.3 * 0.04795 = 0.3574 > 0.35. B wins; the state records SM over all
+  //   feet on the ground, 0.6802 m.
+  MapSpec m;
+  m.name = "next-lift";
+  m.start = Vec2::Zero();
+  m.goal = Vec2(8, 0);
+  const double c30 = 1.08 * std::cos(M_PI / 6);
+  const Vec2 a(0, -1.08), b(-0.1, -1.17);
+  m.points = {Vec2(c30, 0.54), Vec2(0, 1.08), Vec2(-1.2, -0.4), a, b, Vec2(c30, -0.54)};
+  const Terrain terrain(m, {});
+  const Robot robot(io::load_robot("elspider"));
+  const Vec2 pos[kLegs] = {m.points[0], m.points[1], Vec2::Zero(), m.points[2], a, m.points[5]};
+  const LegMask support = static_cast<LegMask>(L(1) | L(2) | L(4) | L(6));
+  const double sm_all = 1.296 / std::sqrt(1.2 * 1.2 + 1.48 * 1.48);
+  for (bool extended : {false, true}) {
+    SCOPED_TRACE(extended ? "extended" : "paper");
+    const Params params = extended ? extended_without_standing() : preset_params("paper");
+    const TransitionModel model(robot, terrain, params, L(3));
+    HexState x;
+    x.broken = L(3);
+    for (int i = 0; i < kLegs; ++i) x.foot[i] = i == 2 ? kNoFoothold : terrain.find(pos[i], 1e-9);
+    for (int i = 0; i < kLegs; ++i) ASSERT_TRUE(i == 2 || x.foot[i] != kNoFoothold) << i;
+    EXPECT_NEAR(model.kinematic_margin(x, 3), 0.86 * std::sqrt(1 - std::pow(0.11 / 0.86, 2)) - 0.6977, 1e-3);
+    std::vector<SupportOption> options;
+    model.feasible_supports(x, options, false);
+    const SupportOption* o = find_option(options, support);
+    ASSERT_NE(o, nullptr);
+    std::vector<HexState> landed;
+    ASSERT_TRUE(model.land(x, *o, 0.0, 1, landed));
+    EXPECT_EQ(landed[0].foot[4], terrain.find(extended ? b : a, 1e-9));
+    EXPECT_NEAR(landed[0].margin, sm_all, 1e-9);
+  }
+}
+
+TEST(FreeGait, WithARearLegBrokenTheLookAheadWalksFlatGroundToTheGoal) {
+  // The one-step rules stall with L3 or L4 broken on flat ground (docs/model.md §8.2: L4,
+  // the only rear leg left, reaches the back of its workspace with L2 and L5 in front of the
+  // COG, so it can be neither lifted nor carried on). The look-ahead must reach the goal
+  // (8 m), with a plan that passes the check, and L3/L4 never lands (broken at the start,
+  // standing: lifted at the first transition that can).
+  const MapSpec flat = io::load_map("flat");
+  for (int leg : {3, 4}) {
+    SCOPED_TRACE("L" + std::to_string(leg));
+    const Plan plan = make_plan(request(flat, preset_params("extended"), FaultSchedule::from_mask(L(leg))));
+    EXPECT_EQ(plan.result.status, PlanStatus::Goal) << plan.result.reason;
+    EXPECT_GE(plan.result.advance, 8.0 - 1e-9);
+    EXPECT_EQ(violations_text(check_plan(plan)), "");
+    ASSERT_GE(plan.states.size(), 3u);
+    for (std::size_t i = 2; i < plan.states.size(); ++i) EXPECT_FALSE(has_leg(plan.states[i].contact, leg - 1)) << i;
+  }
+}
+
+TEST(FreeGait, WithNoLegBrokenTheFreeGaitIsTheOneStepExpert) {
+  // The look-ahead applies only while a leg is broken: a healthy extended run takes, at
+  // every state, exactly the one-step expert's action.
+  const MapSpec flat = io::load_map("flat");
+  PlanRun run(request(flat, preset_params("extended"), {}));
+  run.run_to_end();
+  const auto& states = run.committed();
+  ASSERT_GE(states.size(), 3u);
+  for (std::size_t i = 0; i + 1 < states.size(); ++i) {
+    HexState a, b;
+    ASSERT_TRUE(run.model().expert_step(states[i], a));
+    ASSERT_TRUE(run.model().free_gait_step(states[i], b));
+    EXPECT_TRUE(a == b && a == states[i + 1]) << i;
+  }
+}
