@@ -12,6 +12,9 @@ namespace hexplan {
 namespace {
 // The exhaustive foothold search covers at most this many combinations (docs/model.md §6.3).
 constexpr long kExhaustiveCombinations = 64;
+// m, the score penalty of a landing after which the next leg cannot be lifted: larger than
+// any difference of two foothold scores (KM < 2 m, |SM| < 20 m on any map).
+constexpr double kNoNextLift = 100.0;
 // Unit vectors every 22.5 degrees: the directions of the support-function bound in land().
 constexpr double kBoundDirections[16][2] = {
     {1, 0}, {0.9238795325112867, 0.3826834323650898}, {0.7071067811865476, 0.7071067811865476},
@@ -168,7 +171,10 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
         sm_score = hull_margin(rest.data(), m, next.body);
         sm = hull_margin(pts.data(), n, next.body);
       }
-      const double score = params_.w_km * mean_km + params_.w_sm * sm_score;
+      // A landing after which R cannot be lifted (SM' < BM_min) ranks after every one after
+      // which it can (the penalty only lowers a score, so the bound above still holds).
+      const double keeps_lift = next_lift < 0 || sm_score >= params_.bm_min - kMarginTolerance ? 0.0 : -kNoNextLift;
+      const double score = keeps_lift + params_.w_km * mean_km + params_.w_sm * sm_score;
       // Insert into the sorted top list (strictly better moves ahead).
       int pos = n_best;
       while (pos > 0 && score > best[pos - 1].score) --pos;

@@ -21,38 +21,6 @@ bool TransitionModel::is_null(const HexState& from, const HexState& to) const {
   return true;
 }
 
-void TransitionModel::successors(const HexState& x, std::vector<HexState>& out) const {
-  out.clear();
-  std::vector<SupportOption> options;
-  feasible_supports(x, options);
-  std::array<double, 3> steps;
-  std::vector<HexState> landed;
-  for (const SupportOption& opt : options) {
-    const int n = step_options(opt.max_step, steps);
-    for (int k = 0; k < n; ++k) {
-      landed.clear();
-      if (!land(x, opt, steps[k], params_.footholds_per_action, landed)) continue;
-      for (const HexState& y : landed)
-        if (!is_null(x, y)) out.push_back(y);
-    }
-    // A re-placement move (§7.2): the body stays, the swing legs land better. Not twice
-    // in a row; with MS_s < progress_eps the steps above already keep the body in place.
-    if (params_.replacement && !x.replaced && opt.max_step >= params_.progress_eps) {
-      landed.clear();
-      if (land(x, opt, 0.0, params_.footholds_per_action, landed))
-        for (const HexState& y : landed)
-          if (!is_null(x, y) && is_better_placement(x, y, opt.support)) out.push_back(y);
-    }
-  }
-}
-
-bool TransitionModel::is_better_placement(const HexState& x, const HexState& y, LegMask s) const {
-  const LegMask swing = static_cast<LegMask>(kAllLegs & ~s & ~x.broken);
-  if (!swing) return false;
-  if (y.contact() & ~x.contact() & swing) return true;  // a held-up leg lands
-  return foothold_score(y, swing) >= foothold_score(x, swing) + params_.progress_eps;
-}
-
 namespace {
 // The expert's support-state score at y for its rule 1 (docs/model.md §8.2): the largest
 // advance MS_s cos h among the feasible support states that advance >= progress_eps (0 when
@@ -164,13 +132,53 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
 
 // The extended expert's candidate actions at x: the MCTS action space plus the
 // re-placements towards the next lift.
+// (With re-placement moves on, the action space holds them already.)
 void expert_candidates(const TransitionModel& model, const HexState& x, std::vector<HexState>& out,
                        std::vector<SupportOption>& options, std::vector<FootholdId>& ids) {
   model.successors(x, out);
+  if (model.params().replacement) return;
   model.feasible_supports(x, options);
   next_lift_placements(model, x, options, out, ids);
 }
 }  // namespace
+
+void TransitionModel::successors(const HexState& x, std::vector<HexState>& out) const {
+  out.clear();
+  std::vector<SupportOption> options;
+  feasible_supports(x, options);
+  std::array<double, 3> steps;
+  std::vector<HexState> landed;
+  for (const SupportOption& opt : options) {
+    const int n = step_options(opt.max_step, steps);
+    for (int k = 0; k < n; ++k) {
+      landed.clear();
+      if (!land(x, opt, steps[k], params_.footholds_per_action, landed)) continue;
+      for (const HexState& y : landed)
+        if (!is_null(x, y)) out.push_back(y);
+    }
+    // A re-placement move (§7.2): the body stays, the swing legs land better. Not twice
+    // in a row; with MS_s < progress_eps the steps above already keep the body in place.
+    if (params_.replacement && !x.replaced && opt.max_step >= params_.progress_eps) {
+      landed.clear();
+      if (land(x, opt, 0.0, params_.footholds_per_action, landed))
+        for (const HexState& y : landed)
+          if (!is_null(x, y) && is_better_placement(x, y, opt.support)) out.push_back(y);
+    }
+  }
+  // The re-placements towards the next lift (§7.2), after every other action.
+  if (params_.replacement && !x.replaced) {
+    std::vector<FootholdId> ids;
+    next_lift_placements(*this, x, options, out, ids);
+  }
+}
+
+bool TransitionModel::is_better_placement(const HexState& x, const HexState& y, LegMask s) const {
+  const LegMask swing = static_cast<LegMask>(kAllLegs & ~s & ~x.broken);
+  if (!swing) return false;
+  if (y.contact() & ~x.contact() & swing) return true;  // a held-up leg lands
+  return foothold_score(y, swing) >= foothold_score(x, swing) + params_.progress_eps;
+}
+
 
 bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
   auto& options = scratch_options_;

@@ -200,7 +200,8 @@ TEST(Replacement, L1AndL6BrokenStandingReplaceL2AndL5ThenLiftBoth) {
 
   // At most one re-placement between body moves: from there, a transition that keeps the
   // body only comes from a support state that cannot move it (MS < progress_eps).
-  model.successors(*replaced, next);
+  const HexState after = *replaced;  // a copy: successors() refills `next`, which holds it
+  model.successors(after, next);
   for (const HexState& z : next)
     if (z.step == 0) {
       const SupportOption* o = find_option(options, z.support);
