@@ -125,13 +125,13 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     }
     sm_bound += 1e-9;
   }
-  // With sway (the extended model, docs/model.md §6.3/§7.2) the margin term is taken in the
-  // polygon that will carry the COG when the next leg lifts: the feet on the ground after
-  // landing without R, the support leg of least KM along MD at the new pose (a broken leg
+  // With sway (the extended model, docs/model.md §6.3/§7.2) and four or five feet on the
+  // ground after landing, the margin term is taken in the polygon that will carry the COG
+  // when the next leg lifts: the feet on the ground after landing without R, the support leg of least KM along MD at the new pose (a broken leg
   // still on the ground first: it lifts at the first chance, §7.3). The recorded margin is
   // still SM over every foot on the ground.
   int next_lift = -1;
-  if (headings_.size() > 1 && leg_count(down) > 3) {
+  if (headings_.size() > 1 && leg_count(down) > 3 && leg_count(down) < kLegs) {
     double least = std::numeric_limits<double>::infinity();
     for (int i = 0; i < kLegs; ++i) {
       if (!has_leg(s, i)) continue;
@@ -163,13 +163,13 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
       if (next_lift < 0) {
         sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body) : hull_margin(pts.data(), n, next.body);
         sm_score = sm;
-      } else {
+      } else {  // the margin over every foot is computed for the winners only (below)
         std::array<Vec2, kLegs> rest;
         int m = 0;
         for (int i = 0; i < kLegs; ++i)
           if (has_leg(down, i) && i != next_lift) rest[m++] = by_leg[i];
         sm_score = hull_margin(rest.data(), m, next.body);
-        sm = hull_margin(pts.data(), n, next.body);
+        sm = sm_score;
       }
       // A landing after which R cannot be lifted (SM' < BM_min) ranks after every one after
       // which it can (the penalty only lowers a score, so the bound above still holds).
@@ -196,6 +196,12 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     HexState y = next;
     for (int k = 0; k < n_swing; ++k) y.foot[swing[k]] = scratch_candidates_[swing[k]][best[j].pick[k]].id;
     y.margin = best[j].margin;
+    if (next_lift >= 0) {  // SM over every foot on the ground (§6.4)
+      int n = 0;
+      for (int i = 0; i < kLegs; ++i)
+        if (has_leg(down, i)) pts[n++] = terrain_.foothold(y.foot[i]);
+      y.margin = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, y.body) : hull_margin(pts.data(), n, y.body);
+    }
     out.push_back(y);
   }
   return true;

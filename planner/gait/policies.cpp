@@ -165,8 +165,9 @@ void TransitionModel::successors(const HexState& x, std::vector<HexState>& out) 
           if (!is_null(x, y) && is_better_placement(x, y, opt.support)) out.push_back(y);
     }
   }
-  // The re-placements towards the next lift (§7.2), after every other action.
-  if (params_.replacement && !x.replaced) {
+  // The re-placements towards the next lift (§7.2), after every other action, when a leg
+  // is up (with six feet down the polygon without any one of them keeps five).
+  if (params_.replacement && !x.replaced && x.contact() != kAllLegs) {
     std::vector<FootholdId> ids;
     next_lift_placements(*this, x, options, out, ids);
   }
