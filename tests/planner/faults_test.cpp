@@ -356,54 +356,119 @@ TEST(ContinuePlan, AFootOffEveryFootholdIsRefused) {
   }
 }
 
-TEST(NextLiftFootholds, TheExtendedScoreLandsAFootWhereTheNextLiftNeedsIt) {
-  // L3 is up (broken at the start, fault_standing 0); the body at the origin, MD = +x. The
-  // feet: L1 (0.9353, 0.54), L2 (0, 1.08), L6 (0.9353, -0.54) at their nominal footholds,
-  // L4 far back at (-1.2, -0.4), L5 on A = (0, -1.08). L5 swings with support L1 L2 L4 L6,
-  // the body staying, and may land on A or B = (-0.1, -1.17), the only footholds in its
-  // workspace (every other point is > 0.86 m from its coxa end (0, -0.58)).
-  //  KM along +x (the foot moves by -x in its sector of radius 0.2-0.86 and +-45 degrees):
-  //   A, (0, -0.5) from L5's coxa end: reaches the -135 degree edge at x = -0.5: 0.5 m.
-  //   B, (-0.1, -0.59): reaches it at x = -0.59: 0.49 m.
-  //   L4, (-0.6977, -0.11) from its coxa end (-0.5023, -0.29): the outer radius when
-  //   (0.6977 + t)^2 + 0.11^2 = 0.86^2, t = 0.155 m; L1 and L6 0.366 m (the 75 degree
-  //   edge), L2 0.5 m. So R, the support leg of least KM, is L4.
-  //  The paper's score 0.7 KM + 0.3 SM: SM over all five feet is bound by the edge L2-L4
-  //   for either landing, 1.296 / sqrt(1.2^2 + 1.48^2) = 0.6802 m; A's larger KM wins.
-  //  The extended score takes SM' in the polygon without L4 (L1 L2 L5 L6), bound by the
-  //   edge L2-L5: through A it is the line x = 0 through the COG, SM' = 0: 0.7 * 0.5 = 0.35;
-  //   through B its distance from the COG is 0.1 * 1.08 / |(-0.1, -2.25)| = 0.04795 m:
-  //   0.7 * 0.49 + 0.3 * 0.04795 = 0.3574 > 0.35. B wins; the state records SM over all
-  //   feet on the ground, 0.6802 m.
-  MapSpec m;
-  m.name = "next-lift";
-  m.start = Vec2::Zero();
-  m.goal = Vec2(8, 0);
-  const double c30 = 1.08 * std::cos(M_PI / 6);
-  const Vec2 a(0, -1.08), b(-0.1, -1.17);
-  m.points = {Vec2(c30, 0.54), Vec2(0, 1.08), Vec2(-1.2, -0.4), a, b, Vec2(c30, -0.54)};
-  const Terrain terrain(m, {});
-  const Robot robot(io::load_robot("elspider"));
-  const Vec2 pos[kLegs] = {m.points[0], m.points[1], Vec2::Zero(), m.points[2], a, m.points[5]};
-  const LegMask support = static_cast<LegMask>(L(1) | L(2) | L(4) | L(6));
-  const double sm_all = 1.296 / std::sqrt(1.2 * 1.2 + 1.48 * 1.48);
-  for (bool extended : {false, true}) {
-    SCOPED_TRACE(extended ? "extended" : "paper");
-    const Params params = extended ? extended_without_standing() : preset_params("paper");
-    const TransitionModel model(robot, terrain, params, L(3));
-    HexState x;
+namespace {
+// The next-lift cases (docs/model.md §6.3, §7.2): L3 up (broken at the start, fault_standing
+// 0), the body at the origin, MD = +x; L1 (0.9353, 0.54), L2 (0, 1.08) and L6 (0.9353, -0.54)
+// at their nominal footholds, L4 far back at (-1.2, -0.4), L5 on A = (0, -1.08); the map
+// holds those points and `extra`, L5's only other footholds (every other point is > 0.86 m
+// from L5's coxa end (0, -0.58)).
+//  KM along +x (the foot moves by -x in its sector of radius 0.2-0.86 and +-45 degrees): for
+//   a point (u, v) from L5's coxa end, v < 0, the -135 degree edge is met at x = v, so
+//   KM = u - v while the outer radius is not met first. A (0, -0.5): 0.5 m.
+//   L4, (-0.6977, -0.11) from its coxa end (-0.5023, -0.29): the outer radius when
+//   (0.6977 + t)^2 + 0.11^2 = 0.86^2, t = 0.155 m; L1 and L6 0.366 m (the 75 degree edge),
+//   L2 0.5 m. So R, the support leg of least KM, is L4.
+//  SM over all five feet is bound by the edge L2-L4 for any of these L5 footholds:
+//   1.296 / sqrt(1.2^2 + 1.48^2) = 0.6802 m, so the paper's score 0.7 KM + 0.3 SM picks
+//   the largest KM. The extended score takes SM' in the polygon without L4 (L1 L2 L5 L6),
+//   bound by the edge L2-L5: through A it is the line x = 0 through the COG, SM' = 0; through
+//   (x5, y5) with x5 < 0 its distance from the COG is -x5 * 1.08 / |(x5, y5 - 1.08)|.
+const double kSmAllFive = 1.296 / std::sqrt(1.2 * 1.2 + 1.48 * 1.48);  // m, the L2-L4 edge
+struct NextLiftCase {
+  MapSpec map;
+  Terrain terrain;
+  HexState x;
+  explicit NextLiftCase(const std::vector<Vec2>& extra) : map(make_map(extra)), terrain(map, {}) {
+    const Vec2 pos[kLegs] = {map.points[0], map.points[1], Vec2::Zero(), map.points[2], map.points[3], map.points[4]};
     x.broken = L(3);
     for (int i = 0; i < kLegs; ++i) x.foot[i] = i == 2 ? kNoFoothold : terrain.find(pos[i], 1e-9);
-    for (int i = 0; i < kLegs; ++i) ASSERT_TRUE(i == 2 || x.foot[i] != kNoFoothold) << i;
-    EXPECT_NEAR(model.kinematic_margin(x, 3), 0.86 * std::sqrt(1 - std::pow(0.11 / 0.86, 2)) - 0.6977, 1e-3);
+    x.margin = kSmAllFive;  // with L5 on A too (its edges to L4 and L6 are farther: 0.94, 0.935 m)
+  }
+  static MapSpec make_map(const std::vector<Vec2>& extra) {
+    MapSpec m;
+    m.name = "next-lift";
+    m.start = Vec2::Zero();
+    m.goal = Vec2(8, 0);
+    const double c30 = 1.08 * std::cos(M_PI / 6);
+    m.points = {Vec2(c30, 0.54), Vec2(0, 1.08), Vec2(-1.2, -0.4), Vec2(0, -1.08), Vec2(c30, -0.54)};
+    m.points.insert(m.points.end(), extra.begin(), extra.end());
+    return m;
+  }
+  // Where L5 lands when it swings with support L1 L2 L4 L6 and the body stays.
+  FootholdId landing(const Params& params, double* margin = nullptr) const {
+    const Robot robot(io::load_robot("elspider"));
+    const TransitionModel model(robot, terrain, params, L(3));
     std::vector<SupportOption> options;
     model.feasible_supports(x, options, false);
-    const SupportOption* o = find_option(options, support);
-    ASSERT_NE(o, nullptr);
+    const SupportOption* o = find_option(options, static_cast<LegMask>(L(1) | L(2) | L(4) | L(6)));
+    if (!o) return -2;
     std::vector<HexState> landed;
-    ASSERT_TRUE(model.land(x, *o, 0.0, 1, landed));
-    EXPECT_EQ(landed[0].foot[4], terrain.find(extended ? b : a, 1e-9));
-    EXPECT_NEAR(landed[0].margin, sm_all, 1e-9);
+    if (!model.land(x, *o, 0.0, 1, landed)) return -3;
+    if (margin) *margin = landed[0].margin;
+    return landed[0].foot[4];
+  }
+};
+}  // namespace
+
+TEST(NextLiftFootholds, TheExtendedScoreLandsAFootWhereTheNextLiftNeedsIt) {
+  // B = (-0.1, -1.17), (-0.1, -0.59) from L5's coxa end: KM 0.49 m; SM' = 0.1 * 1.08 /
+  // |(-0.1, -2.25)| = 0.04795 m. Both A (SM' 0) and B are below BM_min 0.05, so both carry
+  // the same penalty and the scores decide: A 0.7 * 0.5 = 0.35, B 0.7 * 0.49 + 0.3 * 0.04795
+  // = 0.3574. The paper picks A (larger KM, same SM); the extended model B. The state
+  // records SM over all feet on the ground, 0.6802 m.
+  const Vec2 b(-0.1, -1.17);
+  const NextLiftCase c({b});
+  const Robot robot(io::load_robot("elspider"));
+  const TransitionModel model(robot, c.terrain, extended_without_standing(), L(3));
+  EXPECT_NEAR(model.kinematic_margin(c.x, 3), std::sqrt(0.86 * 0.86 - 0.11 * 0.11) - 0.6977, 1e-3);
+  EXPECT_NEAR(model.kinematic_margin(c.x, 4), 0.5, 1e-9);
+  double margin = 0;
+  EXPECT_EQ(c.landing(preset_params("paper"), &margin), c.terrain.find(Vec2(0, -1.08), 1e-9));
+  EXPECT_NEAR(margin, kSmAllFive, 1e-9);
+  EXPECT_EQ(c.landing(extended_without_standing(), &margin), c.terrain.find(b, 1e-9));
+  EXPECT_NEAR(margin, kSmAllFive, 1e-9);
+}
+
+TEST(NextLiftFootholds, ALandingAfterWhichTheNextLegCannotLiftRanksLast) {
+  // C = (-0.2, -1.17), (-0.2, -0.59) from L5's coxa end: KM 0.39 m (the outer radius is not
+  // met: |(-0.59, -0.59)| = 0.834 m); SM' = 0.2 * 1.08 / |(-0.2, -2.25)| = 0.09562 m >=
+  // BM_min. Without the penalty A would win even in the extended score (0.35 against
+  // 0.7 * 0.39 + 0.3 * 0.09562 = 0.3017); with it A, after which L4 cannot be lifted
+  // (SM' = 0 < BM_min), ranks after C. The paper picks A.
+  const Vec2 cpt(-0.2, -1.17);
+  const NextLiftCase c({cpt});
+  EXPECT_EQ(c.landing(preset_params("paper")), c.terrain.find(Vec2(0, -1.08), 1e-9));
+  EXPECT_EQ(c.landing(extended_without_standing()), c.terrain.find(cpt, 1e-9));
+}
+
+TEST(NextLiftReplacement, AFootIsSteppedBackForTheNextLiftWhenThatScoresAtLeastProgressEpsBetter) {
+  // The re-placement towards the next lift (§7.2) of L5 (support L1 L2 L4 L6, the body
+  // staying), scored 0.7 KM + 0.3 SM' in the polygon without R = L4, against L5's current
+  // foothold A: 0.7 * 0.5 + 0.3 * 0 = 0.35.
+  //  B' = (-0.1, -1.18), (-0.1, -0.6) from the coxa end: KM = u - v = 0.5 m (the outer
+  //  radius is not met: |(-0.6, -0.6)| = 0.849 m), SM' = 0.1 * 1.08 / |(-0.1, -2.26)| =
+  //  0.04774 m: 0.3643 >= 0.35 + progress_eps 0.01: offered, L5 moves to B'.
+  //  B = (-0.1, -1.17) alone: 0.3574 < 0.36: not offered.
+  // The paper's re-placement move (§7.2, score over all feet) is no better at either point
+  // (same KM or less, the same SM 0.6802 m), so any step-0 landing of L5 alone is this rule.
+  const LegMask s = static_cast<LegMask>(L(1) | L(2) | L(4) | L(6));
+  const Robot robot(io::load_robot("elspider"));
+  for (bool offered : {true, false}) {
+    SCOPED_TRACE(offered ? "B'" : "B");
+    const Vec2 p = offered ? Vec2(-0.1, -1.18) : Vec2(-0.1, -1.17);
+    const NextLiftCase c({p});
+    const TransitionModel model(robot, c.terrain, extended_without_standing(), L(3));
+    std::vector<HexState> next;
+    model.successors(c.x, next);
+    int found = 0;
+    for (const HexState& y : next)
+      if (y.support == s && y.body == c.x.body) {
+        ++found;
+        EXPECT_EQ(y.foot[4], c.terrain.find(p, 1e-9));
+        EXPECT_TRUE(y.replaced);
+        EXPECT_NEAR(y.margin, kSmAllFive, 1e-9);
+      }
+    EXPECT_EQ(found, offered ? 1 : 0);
   }
 }
 
