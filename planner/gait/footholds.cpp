@@ -12,6 +12,9 @@ namespace hexplan {
 namespace {
 // The exhaustive foothold search covers at most this many combinations (docs/model.md §6.3).
 constexpr long kExhaustiveCombinations = 64;
+// m, the score penalty of a landing after which the next leg cannot be lifted: larger than
+// any difference of two foothold scores (KM < 2 m, |SM| < 20 m on any map).
+constexpr double kNoNextLift = 100.0;
 // Unit vectors every 22.5 degrees: the directions of the support-function bound in land().
 constexpr double kBoundDirections[16][2] = {
     {1, 0}, {0.9238795325112867, 0.3826834323650898}, {0.7071067811865476, 0.7071067811865476},
@@ -122,6 +125,23 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     }
     sm_bound += 1e-9;
   }
+  // With sway (the extended model, docs/model.md §6.3/§7.2) and four or five feet on the
+  // ground after landing, the margin term is taken in the polygon that will carry the COG
+  // when the next leg lifts: the feet on the ground after landing without R, the support leg of least KM along MD at the new pose (a broken leg
+  // still on the ground first: it lifts at the first chance, §7.3). The recorded margin is
+  // still SM over every foot on the ground.
+  int next_lift = -1;
+  if (headings_.size() > 1 && leg_count(down) > 3 && leg_count(down) < kLegs) {
+    double least = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < kLegs; ++i) {
+      if (!has_leg(s, i)) continue;
+      const double km = has_leg(x.broken, i) ? -1.0 : workspace(i, next.body).exit_distance(by_leg[i], back);
+      if (km < least) {
+        least = km;
+        next_lift = i;
+      }
+    }
+  }
   while (true) {
     bool distinct = true;
     double km_sum = 0;
@@ -139,9 +159,22 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
         if (has_leg(down, i)) pts[n++] = by_leg[i];
       // The COG is inside the support polygon (SM_s >= BM_min at the new pose), so with the
       // feet in leg order around it the star-shaped pass applies.
-      const double sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body)
-                                               : hull_margin(pts.data(), n, next.body);
-      const double score = params_.w_km * mean_km + params_.w_sm * sm;
+      double sm, sm_score;
+      if (next_lift < 0) {
+        sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body) : hull_margin(pts.data(), n, next.body);
+        sm_score = sm;
+      } else {  // the margin over every foot is computed for the winners only (below)
+        std::array<Vec2, kLegs> rest;
+        int m = 0;
+        for (int i = 0; i < kLegs; ++i)
+          if (has_leg(down, i) && i != next_lift) rest[m++] = by_leg[i];
+        sm_score = hull_margin(rest.data(), m, next.body);
+        sm = sm_score;
+      }
+      // A landing after which R cannot be lifted (SM' < BM_min) ranks after every one after
+      // which it can (the penalty only lowers a score, so the bound above still holds).
+      const double keeps_lift = next_lift < 0 || sm_score >= params_.bm_min - kMarginTolerance ? 0.0 : -kNoNextLift;
+      const double score = keeps_lift + params_.w_km * mean_km + params_.w_sm * sm_score;
       // Insert into the sorted top list (strictly better moves ahead).
       int pos = n_best;
       while (pos > 0 && score > best[pos - 1].score) --pos;
@@ -163,6 +196,12 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     HexState y = next;
     for (int k = 0; k < n_swing; ++k) y.foot[swing[k]] = scratch_candidates_[swing[k]][best[j].pick[k]].id;
     y.margin = best[j].margin;
+    if (next_lift >= 0) {  // SM over every foot on the ground (§6.4)
+      int n = 0;
+      for (int i = 0; i < kLegs; ++i)
+        if (has_leg(down, i)) pts[n++] = terrain_.foothold(y.foot[i]);
+      y.margin = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, y.body) : hull_margin(pts.data(), n, y.body);
+    }
     out.push_back(y);
   }
   return true;

@@ -55,7 +55,7 @@ void GaitRun::iterate() {
   HexState next;
   ++iterations_;
   if (!schedule_) {
-    if (!model_.expert_step(cur, next)) return finish(StopReason::NoFeasibleAction);
+    if (!model_.free_gait_step(cur, next)) return finish(StopReason::NoFeasibleAction);
   } else {
     const std::string why = model_.scheduled_step(cur, schedule_->next(), next);
     if (!why.empty()) return finish(StopReason::ScheduledStepFailed, {0, 0, std::string(name(kind_)) + ": " + why});
