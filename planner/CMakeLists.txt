@@ -11,6 +11,7 @@ add_library(hexplan_planner STATIC
   plan/planner.cpp
   plan/validate.cpp
   plan/stance.cpp
+  plan/gait_chart.cpp
 )
 target_include_directories(hexplan_planner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexplan_planner PUBLIC Eigen3::Eigen PRIVATE hexplan_warnings)

@@ -9,6 +9,7 @@ add_executable(planner_tests
   planner/faults_test.cpp
   planner/terrain_test.cpp
   planner/rules_test.cpp
+  planner/gait_chart_test.cpp
 )
 target_link_libraries(planner_tests PRIVATE hexplan_io GTest::gtest_main hexplan_warnings)
 target_compile_definitions(planner_tests PRIVATE HEXPLAN_SOURCE_ROOT="${HEXPLAN_SOURCE_ROOT}")
