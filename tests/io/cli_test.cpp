@@ -95,6 +95,7 @@ TEST(Cli, CheckReportsEachViolationWithStepAndLeg) {
     auto j = hexplan::io::parse_json(hexplan::io::read_file(path));
     j["broken_legs"] = hexplan::io::json::array({2});
     j["faults"] = hexplan::io::json::array({{{"leg", 2}, {"step", 0}}});
+    j.erase("gait");  // derived from states and faults: a stale one is an error of its own (codec_test)
     const std::string bad = tmp("plan2-bad-" + preset + ".json");
     hexplan::io::write_file_atomic(bad, j.dump());
     const Result r = run("check " + bad);

@@ -154,3 +154,127 @@ TEST(Maps, BuiltInMapsLoadAndRandomFieldsExpand) {
             "--map: no built-in map \"nope\" (built-in: bricks, flat, hole, random-300, random-350, random-400, "
             "segmented, trenches)");
 }
+
+// No silent defaults in a plan file: every field the writer writes is required when read,
+// and the error names it. The plan is a two-transition tripod walk on flat (step_cap 2).
+namespace {
+json small_plan() {
+  PlanRequest rq;
+  rq.map = io::load_map("flat");
+  rq.method = Method::Tripod;
+  rq.params.step_cap = 2;
+  rq.robot = io::load_robot("elspider");
+  return io::plan_to_json(make_plan(rq));
+}
+}  // namespace
+
+TEST(PlanCodec, AnUnknownStatusIsAnErrorNamingIt) {
+  json j = small_plan();
+  j["result"]["status"] = "flying";  // before: silently "running"
+  EXPECT_EQ(error_of([&] { io::plan_from_json(j); }),
+            "result.status: must be \"goal\", \"stuck\", \"budget\", \"cancelled\" or \"running\", got \"flying\"");
+  j["result"].erase("status");
+  EXPECT_EQ(error_of([&] { io::plan_from_json(j); }), "result.status: is required");
+  j["result"]["status"] = 3;
+  EXPECT_EQ(error_of([&] { io::plan_from_json(j); }), "result.status: must be a string");
+  for (const char* st : {"goal", "stuck", "budget", "cancelled", "running"}) {
+    j["result"]["status"] = st;
+    EXPECT_STREQ(status_name(io::plan_from_json(j).result.status), st);
+  }
+}
+
+TEST(PlanCodec, APlanWithoutRobotOrParamsIsRejectedNamingTheField) {
+  // Before, both were replaced by the defaults (the Elspider, the paper preset) and the plan
+  // was checked and drawn against them.
+  for (const char* key : {"robot", "params", "seed", "broken_legs", "result", "states", "map", "method"}) {
+    json j = small_plan();
+    j.erase(key);
+    EXPECT_EQ(error_of([&] { io::plan_from_json(j); }), std::string(key) + ": is required");
+  }
+}
+
+TEST(PlanCodec, EveryRobotDimensionAndResultNumberIsRequired) {
+  for (const char* key : {"thigh", "swing_clearance", "hip_bearing_deg", "name"}) {
+    json j = small_plan();
+    j["robot"].erase(key);
+    EXPECT_EQ(error_of([&] { io::plan_from_json(j); }), std::string("robot.") + key + ": is required");
+  }
+  json j = small_plan();
+  j["robot"]["knee"] = 1;  // a typo is not ignored
+  EXPECT_NE(error_of([&] { io::plan_from_json(j); }).find("robot.knee: is not a known field"), std::string::npos);
+  for (const char* key : {"reason", "advance", "steps", "nodes", "time_per_step_ms"}) {
+    j = small_plan();
+    j["result"].erase(key);
+    EXPECT_EQ(error_of([&] { io::plan_from_json(j); }), std::string("result.") + key + ": is required");
+  }
+}
+
+TEST(PlanCodec, EveryStateFieldIsRequired) {
+  // Before, a state without `fault` was "every leg not in contact", without step or margin 0,
+  // and a body [x, y] had yaw 0.
+  for (const char* key : {"fault", "step", "margin", "support", "contact"}) {
+    json j = small_plan();
+    j["states"][1].erase(key);
+    EXPECT_EQ(error_of([&] { io::plan_from_json(j); }), std::string("states[1].") + key + ": is required");
+  }
+  json j = small_plan();
+  j["states"][0]["body"] = {0, 0};
+  EXPECT_EQ(error_of([&] { io::plan_from_json(j); }), "states[0].body: must be [x, y, yaw]");
+}
+
+TEST(PlanCodec, TheShippedGaitChartIsTheStatesOwn) {
+  json j = small_plan();
+  // A tripod plan of two transitions from six feet down: transition 1 supports on one
+  // tripod and swings the other (docs/model.md §8), transition 2 the reverse; no leg is up.
+  ASSERT_EQ(j["gait"].size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    int support = 0, swing = 0;
+    for (const json& c : j["gait"][k]) support += c == "support", swing += c == "swing";
+    EXPECT_EQ(support, 3) << k;
+    EXPECT_EQ(swing, 3) << k;
+    for (std::size_t i = 0; i < 6; ++i) EXPECT_NE(j["gait"][0][i], j["gait"][1][i]) << "L" << i + 1 << " alternates";
+  }
+  EXPECT_NO_THROW(io::plan_from_json(j));
+  j["gait"][1][0] = j["gait"][1][0] == "swing" ? "support" : "swing";
+  EXPECT_NE(error_of([&] { io::plan_from_json(j); }).find("gait[1]: does not match states[2]"), std::string::npos);
+  j = small_plan();
+  j["gait"].erase(1);
+  EXPECT_EQ(error_of([&] { io::plan_from_json(j); }), "gait: must hold one row per transition (2)");
+  j = small_plan();
+  j["swing_profile"]["height"][10] = 1.0;
+  EXPECT_NE(error_of([&] { io::plan_from_json(j); }).find("swing_profile: does not match"), std::string::npos);
+  // Without the derived fields (an older file) the plan reads, and writes them out again.
+  j = small_plan();
+  const json gait = j["gait"];
+  j.erase("gait");
+  j.erase("swing_profile");
+  EXPECT_EQ(io::plan_to_json(io::plan_from_json(j))["gait"], gait);
+}
+
+TEST(RobotCodec, ARobotFileMustGiveEveryDimension) {
+  json r = io::robot_to_json(io::load_robot("elspider"));
+  r.erase("coxa");
+  EXPECT_EQ(error_of([&] { io::robot_from_json(r); }), "robot.coxa: is required");
+}
+
+TEST(TreeCodec, EveryColumnIsRequiredAndChecked) {
+  // One root node, written by the codec itself; before, a missing x/y/support column was 0
+  // and an on_plan that is not a boolean was false.
+  TreeNodeRecord root;
+  root.support = leg_bit(0) | leg_bit(5);
+  root.on_plan = true;
+  const json t = io::tree_to_json({root});
+  EXPECT_EQ(t["support"][0], "100001");
+  EXPECT_EQ(io::tree_from_json(t)[0].support, root.support);
+  for (const char* key : {"x", "y", "support", "on_plan"}) {
+    json bad = t;
+    bad.erase(key);
+    EXPECT_EQ(error_of([&] { io::tree_from_json(bad); }), std::string("tree.") + key + ": is required");
+  }
+  json bad = t;
+  bad["on_plan"][0] = "yes";
+  EXPECT_EQ(error_of([&] { io::tree_from_json(bad); }), "tree.on_plan[0]: must be true or false");
+  bad = t;
+  bad["support"][0] = "10x001";
+  EXPECT_EQ(error_of([&] { io::tree_from_json(bad); }), "tree.support[0]: must be six of 0 and 1 (s1..s6), got \"10x001\"");
+}
