@@ -72,14 +72,8 @@ std::string node_members(std::uint32_t id, std::uint32_t parent, std::uint32_t d
   return s;
 }
 
-json gait_row_json(int index, const StateRecord& s) {
-  json legs = json::array();
-  for (int i = 0; i < kLegs; ++i) {
-    if (s.support && has_leg(*s.support, i)) legs.push_back("support");
-    else if (has_leg(s.fault, i)) legs.push_back("fault");
-    else legs.push_back("swing");
-  }
-  return {{"index", index}, {"legs", legs}};
+json gait_row_json(int index, const StateRecord& s, LegMask broken) {
+  return {{"index", index}, {"legs", io::gait_row_to_json(gait_row(s, broken))}};
 }
 
 json progress_json(const RunProgress& p, double elapsed_s) {
@@ -154,7 +148,7 @@ void RunEvents::on_event(SearchEvent&& e) {
         if (e.step_index >= 0 && static_cast<std::size_t>(e.step_index) < committed.size()) {
           const StateRecord rec = run_->record(committed[static_cast<std::size_t>(e.step_index)]);
           state = io::state_to_json(rec);
-          row = gait_row_json(e.step_index, rec);
+          row = gait_row_json(e.step_index, rec, run_->request().schedule().at(e.step_index));
         }
       }
       log("step_committed", {{"index", e.step_index}, {"node", node_or_null(e.node)}, {"state", state}});

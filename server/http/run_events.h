@@ -23,7 +23,9 @@ void append_number(std::string& s, std::uint64_t v);
 std::string json_members(const json& object);  // {"a":1} -> "\"a\":1"
 std::string node_members(std::uint32_t id, std::uint32_t parent, std::uint32_t depth, LegMask support, double step,
                          double advance, double x, double y, std::uint32_t visits, double value);
-json gait_row_json(int index, const StateRecord& s);  // {"index", "legs": [six of support|swing|fault]}
+// {"index", "legs": six phase names of plan/gait_chart.h}: transition `index`, which ends in
+// `s`, with `broken` the legs broken in that state.
+json gait_row_json(int index, const StateRecord& s, LegMask broken);
 json progress_json(const RunProgress& p, double elapsed_s);
 
 class RunEvents final : public EventSink {

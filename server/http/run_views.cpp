@@ -40,6 +40,8 @@ Run::SnapshotParts Run::snapshot() const {
   SnapshotParts out;
   auto tree = std::make_shared<std::vector<TreeNodeRecord>>();
   std::vector<StateRecord> states;
+  FaultSchedule faults;
+  double swing_clearance = 0;
   json root = nullptr, master = json::array();
   bool released = false;
   {
@@ -50,10 +52,14 @@ Run::SnapshotParts Run::snapshot() const {
       if (run_->search_root() != kNoNode) root = run_->search_root();
       for (std::uint32_t n : run_->master_branch()) master.push_back(n);
       for (const HexState& s : run_->committed()) states.push_back(run_->record(s));
+      faults = run_->request().schedule();
+      swing_clearance = run_->request().robot.swing_clearance;
     } else {
       released = true;
       root = final_root_;
       states = final_plan_.states;
+      faults = final_plan_.faults;
+      swing_clearance = final_plan_.robot.swing_clearance;
     }
   }
   out.nodes = std::move(tree);
@@ -71,9 +77,10 @@ Run::SnapshotParts Run::snapshot() const {
   t += "],\"gait\":[";
   for (std::size_t k = 1; k < states.size(); ++k) {
     if (k > 1) t += ',';
-    t += dump_json(gait_row_json(static_cast<int>(k), states[k]));
+    t += dump_json(gait_row_json(static_cast<int>(k), states[k], faults.at(static_cast<int>(k))));
   }
-  t += "],\"tree_released\":";
+  t += "],\"swing_profile\":" + dump_json(io::swing_profile_to_json(swing_profile(swing_clearance)));
+  t += ",\"tree_released\":";
   t += released ? "true" : "false";
   return out;
 }
