@@ -1,4 +1,5 @@
 // The gait chart (paper Fig. 13) and the metrics panel of the sheet.
+#include "plan/gait_chart.h"
 #include "render/axes.h"
 #include "render/plan_scene.h"
 #include "render/views.h"
@@ -10,17 +11,18 @@ namespace hexplan::render {
 
 namespace {
 
-enum class Cell { Support, Swing, Fault };
-
-// Paper Fig. 13 semantics, per leg and transition k >= 1.
-Cell cell_of(const StateRecord& s, int leg) {
-  if (s.support && has_leg(*s.support, leg)) return Cell::Support;
-  if (!has_leg(s.contact, leg)) return Cell::Fault;
-  return Cell::Swing;
-}
-
-Rgba cell_color(Cell c) {
-  return c == Cell::Support ? colors::gait_support : c == Cell::Swing ? colors::gait_swing : colors::gait_fault;
+// Paper Fig. 13's three colours for the planner's leg phases (plan/gait_chart.h): a leg
+// carrying the body is support, broken or not; a leg up at the end (broken, or held up for
+// want of a foothold) is fault.
+Rgba cell_color(LegPhase p) {
+  switch (p) {
+    case LegPhase::Support:
+    case LegPhase::BrokenSupport: return colors::gait_support;
+    case LegPhase::Swing: return colors::gait_swing;
+    case LegPhase::Held:
+    case LegPhase::Broken: return colors::gait_fault;
+  }
+  return colors::gait_fault;
 }
 
 std::vector<LegendEntry> gait_legend() {
@@ -64,11 +66,12 @@ void draw_gait_chart(Canvas& cv, const Plan& plan, int step, const Rect& area, c
   const double gap_x = g.cell_w >= 6 ? std::max(1.0, std::round(st.scale)) : 0;
   const double gap_y = std::max(1.0, std::round(st.scale));
   cv.fill_rect(g.cells, rgb(255, 255, 255));
+  const std::vector<GaitRow> chart = gait_chart(plan);
   for (int k = 1; k <= n; ++k) {
-    const StateRecord& s = plan.states[static_cast<std::size_t>(k)];
+    const GaitRow& row = chart[static_cast<std::size_t>(k - 1)];
     for (int leg = 0; leg < kLegs; ++leg) {
       const Rect r = g.cell(k, leg);
-      cv.fill_rect({r.x + gap_x / 2, r.y + gap_y / 2, r.w - gap_x, r.h - gap_y}, cell_color(cell_of(s, leg)));
+      cv.fill_rect({r.x + gap_x / 2, r.y + gap_y / 2, r.w - gap_x, r.h - gap_y}, cell_color(row[static_cast<std::size_t>(leg)]));
     }
   }
   // The step shown in the other views.
@@ -108,8 +111,7 @@ void draw_metrics(Canvas& cv, const Plan& plan, int step, const Rect& area, cons
        "SM " + fixed(s.margin, 3) + " m, step " + fixed(s.step, 3) + " m" +
            (s.support ? ", support " + support_state_string(*s.support) : std::string())},
   };
-  const LegMask faults = static_cast<LegMask>(s.fault | (kAllLegs & ~s.contact));
-  if (faults) rows.push_back({"legs up", leg_list(faults)});
+  if (const LegMask up = legs_up(s)) rows.push_back({"legs up", leg_list(up)});
   cv.text("Metrics", {area.x + st.px_of(8), area.y + st.px_title * 0.85}, {st.px_title, colors::ink, Align::Left, VAlign::Middle});
   double key_w = 0;
   for (const auto& row : rows) key_w = std::max(key_w, text_width(row.first, st.px));

@@ -1,6 +1,7 @@
 #include "render/top_view.h"
 
 #include "geometry/polygon.h"
+#include "plan/gait_chart.h"
 #include "render/plan_scene.h"
 #include "robot/robot.h"
 
@@ -130,7 +131,7 @@ void draw_robot(Canvas& cv, const Plan& plan, int step, const PlotFrame& f, cons
   const Robot robot(plan.robot);
   const StateRecord& s = plan.states[static_cast<std::size_t>(step)];
   const double ppm = f.plot.w / (f.x1 - f.x0);
-  const LegMask fault = static_cast<LegMask>(s.fault | (kAllLegs & ~s.contact));
+  const LegMask fault = legs_up(s);
   for (int leg = 0; leg < kLegs; ++leg) {
     const std::vector<P> px = to_px(f, sector_outline(robot.workspace(leg, s.body, s.yaw)));
     cv.fill_polygon(px, with_alpha(colors::sector, 20));

@@ -1,5 +1,6 @@
 // The 3-D view: the robot on the terrain at one step, seen in perspective from behind
 // and to the side (like the paper's Fig. 13 screenshots).
+#include "plan/gait_chart.h"
 #include "render/mesh.h"
 #include "render/plan_scene.h"
 #include "render/style.h"
@@ -51,8 +52,6 @@ Vec3 knee_position(const Vec3& c, const Vec3& f, double a, double b, const Vec3&
   const double alpha = std::acos(cos_alpha);
   return c + a * (std::cos(alpha) * u + std::sin(alpha) * w);
 }
-
-double smooth(double t) { return t * t * t * (10 - 15 * t + 6 * t * t); }  // quintic, zero vel/acc at the ends
 
 void draw_terrain(Picture& pic, const Plan& plan) {
   const Bounds& b = plan.map.bounds;
@@ -115,7 +114,7 @@ struct LegPose {
 LegPose leg_pose(const Plan& plan, const Robot& robot, const StateRecord& s, int leg) {
   const RobotGeometry& g = plan.robot;
   LegPose p;
-  p.up = has_leg(static_cast<LegMask>(s.fault | (kAllLegs & ~s.contact)), leg);
+  p.up = has_leg(legs_up(s), leg);
   const double b = robot.hip_bearing(leg);
   p.hip = at_z(robot.to_world(s.body, s.yaw, g.body_radius * Vec2(std::cos(b), std::sin(b))), g.body_height);
   p.coxa_end = at_z(robot.to_world(s.body, s.yaw, robot.coxa_end_body(leg)), g.body_height);
@@ -151,26 +150,26 @@ void draw_robot(Mesh& mesh, const Plan& plan, const StateRecord& s) {
   }
 }
 
-// Swing-foot trajectories of transitions 1..step (docs/model.md §11): lift to the clearance,
-// travel with a quintic time law, land. One colour per leg.
-// Returns the legs that swung.
+// Swing-foot trajectories of transitions 1..step: the swing legs of the planner's gait chart
+// along its swing profile (plan/gait_chart.h), drawn 12 mm above the ground. One colour
+// per leg. Returns the legs that swung (a leg landing where it lifted draws nothing).
 LegMask draw_trajectories(Mesh& mesh, const Plan& plan, int step, const Vec3& eye) {
-  const double clear = plan.robot.swing_clearance;
+  const std::vector<GaitRow> chart = gait_chart(plan);
+  const SwingProfile profile = swing_profile(plan.robot.swing_clearance);
   LegMask swung_legs = 0;
   for (int k = 1; k <= step; ++k) {
     const StateRecord& a = plan.states[static_cast<std::size_t>(k - 1)];
     const StateRecord& b = plan.states[static_cast<std::size_t>(k)];
     for (int leg = 0; leg < kLegs; ++leg) {
       const Vec2 p0 = a.feet[static_cast<std::size_t>(leg)], p1 = b.feet[static_cast<std::size_t>(leg)];
-      const bool swung = b.support && !has_leg(*b.support, leg) && has_leg(b.contact, leg);
+      // (a state without a support state has no transition, hence no swing)
+      const bool swung = b.support && chart[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(leg)] == LegPhase::Swing;
       if (!swung || (p1 - p0).norm() < 1e-6) continue;
       swung_legs |= leg_bit(leg);
       std::vector<Vec3> pts;
-      const int n = 20;
-      for (int i = 0; i <= n; ++i) {
-        const double t = static_cast<double>(i) / n, sx = smooth(t);
-        const Vec2 xy = p0 + (p1 - p0) * sx;
-        pts.push_back(at_z(xy, 0.012 + clear * std::sin(M_PI * t)));
+      for (std::size_t i = 0; i < profile.t.size(); ++i) {
+        const Vec2 xy = p0 + (p1 - p0) * profile.along[i];
+        pts.push_back(at_z(xy, 0.012 + profile.height[i]));
       }
       mesh.ribbon(pts, 0.018, eye, with_alpha(leg_color(leg), 230));
     }
