@@ -28,10 +28,20 @@ int int_param(const httplib::Request& req, const char* name, int fallback, int l
   return n;
 }
 
-// A run known only from disk (not held by this process): its saved summary with plan.
+// A run known only from disk (not held by this process): its saved summary with plan. A plan
+// saved by an older server has no gait chart yet: it is read and written again, which adds
+// the planner's `gait` and `swing_profile` (docs/api.md, "Plans").
 std::optional<json> saved_run(Context& ctx, const std::string& id) {
   if (ctx.runs.has(id)) return std::nullopt;
-  return ctx.runs.saved(id);
+  auto saved = ctx.runs.saved(id);
+  if (saved && (*saved)["plan"].is_object() && !(*saved)["plan"].contains("gait")) {
+    try {
+      (*saved)["plan"] = io::plan_to_json(io::plan_from_json((*saved)["plan"]));
+    } catch (const io::InputError& e) {
+      throw ApiError(500, "corrupt_run", "the saved run \"" + id + "\" holds a plan that cannot be read (" + e.message() + ")");
+    }
+  }
+  return saved;
 }
 
 // Pause and resume take no fields: an empty body or {}.

@@ -277,6 +277,33 @@ TEST(HttpEdges, EndedRunsSurviveARestart) {
   fs::remove_all(maps);
 }
 
+// A run saved by an older server holds a plan without the planner's gait chart: it is
+// answered with the gait and swing_profile the plan's states give, as a new run's is.
+TEST(HttpEdges, ARunSavedWithoutItsGaitChartIsAnsweredWithIt) {
+  const fs::path maps = fs::temp_directory_path() / ("hexplan-oldruns-" + std::to_string(::getpid()));
+  fs::remove_all(maps);
+  std::string id;
+  json before;
+  serve_on(maps, [&](int port) {
+    id = create_run(port, {{"map", small_map()}, {"method", "free-gait"}, {"seed", 4}});
+    before = wait_run_end(port, id);
+  });
+  ASSERT_TRUE(before["plan"].contains("gait"));
+  const fs::path file = maps / ".runs" / (id + ".json");
+  json saved = io::parse_json(io::read_file(file));
+  saved["plan"].erase("gait");
+  saved["plan"].erase("swing_profile");
+  io::write_file_atomic(file, saved.dump());
+  serve_on(maps, [&](int port) {
+    const Reply r = get(port, "/api/runs/" + id);
+    ASSERT_EQ(r.status, 200) << r.body;
+    EXPECT_EQ(r.json_body["plan"]["gait"], before["plan"]["gait"]);
+    EXPECT_EQ(r.json_body["plan"]["swing_profile"], before["plan"]["swing_profile"]);
+    EXPECT_EQ(r.json_body["plan"]["gait"].size(), before["plan"]["states"].size() - 1);
+  });
+  fs::remove_all(maps);
+}
+
 }  // namespace hexplan::test
 
 namespace hexplan::test {

@@ -167,6 +167,8 @@ TEST(HttpStream, RunModeStreamRebuildsTheFinalTree) {
   int steps = static_cast<int>(events[0]["states"].size()) - 1;
   int rows = static_cast<int>(events[0]["gait"].size());
   EXPECT_EQ(rows, steps);
+  std::vector<json> streamed_rows;  // the gait rows as the stream gave them, transition k at k-1
+  for (const json& r : events[0]["gait"]) streamed_rows.push_back(r["legs"]);
   for (std::size_t k = 1; k < events.size(); ++k) {
     const json& e = events[k];
     const std::string type = e["type"];
@@ -186,6 +188,7 @@ TEST(HttpStream, RunModeStreamRebuildsTheFinalTree) {
     } else if (type == "gait_row") {
       EXPECT_EQ(e["index"], ++rows);
       EXPECT_EQ(e["legs"].size(), 6u);
+      streamed_rows.push_back(e["legs"]);
     }
   }
   const json run = get(server.port(), "/api/runs/" + id + "?tree=1").json_body;
@@ -193,6 +196,10 @@ TEST(HttpStream, RunModeStreamRebuildsTheFinalTree) {
   EXPECT_EQ(events.back()["result"], run["result"]);
   EXPECT_EQ(steps, run["result"]["steps"]);
   EXPECT_EQ(rows, steps);
+  // The stream's gait rows are the plan's (both from plan/gait_chart), and the snapshot's
+  // swing profile is the plan's.
+  EXPECT_EQ(json(streamed_rows), run["plan"]["gait"]);
+  EXPECT_EQ(events[0]["swing_profile"], run["plan"]["swing_profile"]);
   const json& final_tree = run["tree"];
   ASSERT_EQ(tree.size(), final_tree["id"].size());
   for (std::size_t i = 0; i < final_tree["id"].size(); ++i) {
