@@ -42,7 +42,7 @@ GaitRow gait_row(const StateRecord& after, LegMask broken) {
 std::vector<GaitRow> gait_chart(const Plan& plan) {
   std::vector<GaitRow> rows;
   for (std::size_t k = 1; k < plan.states.size(); ++k)
-    rows.push_back(gait_row(plan.states[k], plan.faults.at(static_cast<int>(k))));
+    rows.push_back(gait_row(plan.states[k], broken_during(plan.faults, static_cast<int>(k))));
   return rows;
 }
 

@@ -32,8 +32,10 @@ using GaitRow = std::array<LegPhase, kLegs>;
 // no transition: every leg is then classified by its contact alone (up: held or broken).
 LegPhase leg_phase(const StateRecord& after, int leg, LegMask broken);
 GaitRow gait_row(const StateRecord& after, LegMask broken);
-// rows[k-1] is transition k, k = 1 .. states.size() - 1; a leg is broken in transition k when
-// plan.faults breaks it by state k.
+// The legs broken during transition k: those broken in state k-1, where it starts (a fault at
+// step k strikes in state k, after transition k: docs/model.md §7.3).
+inline LegMask broken_during(const FaultSchedule& faults, int transition) { return faults.at(transition - 1); }
+// rows[k-1] is transition k, k = 1 .. states.size() - 1, with the legs broken_during it.
 std::vector<GaitRow> gait_chart(const Plan& plan);
 
 // The legs up in state s (at rest): not on the ground, or marked faulty (broken or held up).

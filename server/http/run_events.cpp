@@ -148,7 +148,7 @@ void RunEvents::on_event(SearchEvent&& e) {
         if (e.step_index >= 0 && static_cast<std::size_t>(e.step_index) < committed.size()) {
           const StateRecord rec = run_->record(committed[static_cast<std::size_t>(e.step_index)]);
           state = io::state_to_json(rec);
-          row = gait_row_json(e.step_index, rec, run_->request().schedule().at(e.step_index));
+          row = gait_row_json(e.step_index, rec, broken_during(run_->request().schedule(), e.step_index));
         }
       }
       log("step_committed", {{"index", e.step_index}, {"node", node_or_null(e.node)}, {"state", state}});

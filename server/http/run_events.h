@@ -24,7 +24,7 @@ std::string json_members(const json& object);  // {"a":1} -> "\"a\":1"
 std::string node_members(std::uint32_t id, std::uint32_t parent, std::uint32_t depth, LegMask support, double step,
                          double advance, double x, double y, std::uint32_t visits, double value);
 // {"index", "legs": six phase names of plan/gait_chart.h}: transition `index`, which ends in
-// `s`, with `broken` the legs broken in that state.
+// `s`, with `broken` the legs broken during it (broken_during).
 json gait_row_json(int index, const StateRecord& s, LegMask broken);
 json progress_json(const RunProgress& p, double elapsed_s);
 

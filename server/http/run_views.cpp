@@ -77,7 +77,7 @@ Run::SnapshotParts Run::snapshot() const {
   t += "],\"gait\":[";
   for (std::size_t k = 1; k < states.size(); ++k) {
     if (k > 1) t += ',';
-    t += dump_json(gait_row_json(static_cast<int>(k), states[k], faults.at(static_cast<int>(k))));
+    t += dump_json(gait_row_json(static_cast<int>(k), states[k], broken_during(faults, static_cast<int>(k))));
   }
   t += "],\"swing_profile\":" + dump_json(io::swing_profile_to_json(swing_profile(swing_clearance)));
   t += ",\"tree_released\":";

@@ -19,16 +19,17 @@ StateRecord state(LegMask contact, std::optional<LegMask> support) {
 }  // namespace
 
 TEST(GaitChart, EachLegGetsOnePhasePerTransition) {
+  // L3 breaks at step 1: in state 1, after transition 1 (docs/model.md §7.3).
   // Transition 1: support L1 L3 L5, L2 and L4 land again (swing), L6 finds no foothold and
-  // stays up (held). Transition 2, L3 broken from state 2: support L1 L3 L4 L5 (L3 still
-  // carries load), L2 swings, L6 is still up (held). Transition 3: L3 is lifted (support
-  // L1 L2 L4 L5), so it is broken and up; L6 lands (swing).
+  // stays up (held); L3 is not broken yet. Transition 2: support L1 L3 L4 L5 (L3, broken,
+  // still carries load), L2 swings, L6 is still up (held). Transition 3: L3 is lifted
+  // (support L1 L2 L4 L5), so it is broken and up; L6 lands (swing).
   Plan plan;
   plan.states = {state(kAllLegs, std::nullopt),
                  state(static_cast<LegMask>(kAllLegs & ~leg_bit(5)), leg_bit(0) | leg_bit(2) | leg_bit(4)),
                  state(static_cast<LegMask>(kAllLegs & ~leg_bit(5)), leg_bit(0) | leg_bit(2) | leg_bit(3) | leg_bit(4)),
                  state(static_cast<LegMask>(kAllLegs & ~leg_bit(2)), leg_bit(0) | leg_bit(1) | leg_bit(3) | leg_bit(4))};
-  plan.faults.step[2] = 2;
+  plan.faults.step[2] = 1;
   const std::vector<GaitRow> chart = gait_chart(plan);
   ASSERT_EQ(chart.size(), 3u);
   using P = LegPhase;
