@@ -1,8 +1,10 @@
-// The gait chart (paper Fig. 13): one row per leg, one column per committed transition;
-// support yellow, swing black, broken red, held up for want of a foothold grey. Columns are appended as steps commit; hovering a
+// The gait chart (paper Fig. 13): one row per leg, one column per committed transition, as
+// the planner classifies the legs (the plan's `gait`, the gait_row events; docs/api.md):
+// support yellow (a broken leg still carrying load too), swing black, broken and lifted red,
+// held up for want of a foothold grey. Columns are appended as steps commit; hovering a
 // column shows that step, clicking it moves the playback there.
 
-const COLOURS = { support: '#f2c200', swing: '#1b1b1b', fault: '#d32f2f', held: '#9e9e9e' };
+const COLOURS = { support: '#f2c200', broken_support: '#f2c200', swing: '#1b1b1b', broken: '#d32f2f', held: '#9e9e9e' };
 const LEFT = 30, TOP = 6, BOTTOM = 16;
 
 export class GaitChart {
@@ -10,7 +12,7 @@ export class GaitChart {
     this.canvas = canvas;
     this.tip = tip;
     this.ctx = canvas.getContext('2d');
-    this.columns = [];   // columns[k-1] = six of "support" | "swing" | "fault" (broken) | "held" for transition k
+    this.columns = [];   // columns[k-1] = six phase names (support, broken_support, swing, held, broken) for transition k
     this.cursor = -1;    // highlighted transition (1-based), -1 for none
     this.hoverCol = -1;
     this.onPick = null;  // (k) => void
@@ -33,7 +35,7 @@ export class GaitChart {
     requestAnimationFrame(() => { this.pending = false; this.draw(); });
   }
   clear() { this.columns = []; this.cursor = -1; this.invalidate(); }
-  set(columns) { this.columns = columns.map((c) => c.slice()); this.invalidate(); }
+  set(columns) { this.columns = columns.map((c) => (c ? c.slice() : null)); this.invalidate(); }
   // Sets transition `index` (1-based); rows may arrive in order or fill a gap.
   put(index, legs) {
     while (this.columns.length < index - 1) this.columns.push(null);
@@ -121,26 +123,4 @@ export class GaitChart {
     c.addEventListener('pointerleave', () => { this.hoverCol = -1; this.tip.hidden = true; this.invalidate(); });
     c.addEventListener('click', (e) => { const k = this.colAt(e.offsetX); if (k > 0 && this.onPick) this.onPick(k); });
   }
-}
-
-// The gait chart of a plan's states: for transition k, a leg is support when states[k].support
-// says so; when it ends up and faulty, fault if it is broken (a leg of `broken`, 1-6) and
-// held (held up: no foothold it could reach) otherwise; else swing.
-// broken: a Set of legs broken from the start, or a Map leg -> the step it breaks at (a
-// plan's `faults`, see faultSteps): a leg up at transition k is red once broken, else grey.
-export function gaitFromStates(states, broken = new Set()) {
-  const cols = [];
-  const brokenBy = (leg, k) => (broken instanceof Map ? broken.has(leg) && broken.get(leg) <= k : broken.has(leg));
-  for (let k = 1; k < states.length; k++) {
-    const s = states[k];
-    cols.push(Array.from({ length: 6 }, (_, i) =>
-      s.support && s.support[i] ? 'support' : s.fault && s.fault[i] ? (brokenBy(i + 1, k) ? 'fault' : 'held') : 'swing'));
-  }
-  return cols;
-}
-
-// A plan's faults ([{leg, step}], docs/api.md) as a Map leg -> step, or null without any.
-export function faultSteps(plan) {
-  if (!plan || !Array.isArray(plan.faults) || !plan.faults.length) return null;
-  return new Map(plan.faults.map((f) => [f.leg, f.step]));
 }

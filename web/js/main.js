@@ -44,15 +44,12 @@ const player = new Player(() => ctx.playback.onFrame());
 const methods = new MethodPanel({ select: $('#method-select'), help: $('#method-help'), params: $('#params'), showAll: $('#show-all-params') },
   () => { ctx.runs.update(); ctx.legs.update(); ctx.search.setPhase(null); ctx.url.save(); });
 
-// gait rows from the server: a leg that is up without being broken was held up for want
-// of a foothold (drawn differently from a broken leg)
-const heldUp = (legs) => legs.map((c, i) => (c === 'fault' && !currentBroken().has(i + 1) ? 'held' : c));
 const run = new RunController({
   changed: () => ctx.runs.update(),
   tree: () => { treeView.hl = run.highlights; treeView.invalidateData(); ctx.search.updateTreeStats(); },
   states: (states) => ctx.runs.onLiveStates(states),
-  gait: (rows) => { if (rows) gait.set(rows.map((r) => heldUp(r || ['swing', 'swing', 'swing', 'swing', 'swing', 'swing']))); else gait.clear(); },
-  gaitRow: (k, legs) => gait.put(k, heldUp(legs)),
+  gait: (rows) => { if (rows) gait.set(rows); else gait.clear(); },
+  gaitRow: (k, legs) => gait.put(k, legs),
   phase: (p) => { if (p === 'select') { app.ghosts = []; view.invalidate(); } ctx.search.setPhase(p); },
   caption: (html) => ctx.search.setCaption(html),
   teach: () => ctx.search.renderTeach(),
@@ -97,18 +94,25 @@ function currentBroken() {
   if (run.run) return new Set(run.brokenAtStart || []);
   return app.broken;
 }
+// The planner's gait rows and swing profile for the states shown (docs/api.md): what the
+// playback animates the legs by.
+function currentMotion() {
+  const p = currentPlan();
+  if (p) return { gait: p.gait, swing: p.swing_profile };
+  return { gait: run.gaitRows, swing: run.swingProfile };
+}
 function currentPose() {
   const states = currentStates();
   const robot = currentRobot();
   const broken = currentBroken();
-  if (states && states.length) return poseAt(states, robot, player.t, broken);
+  if (states && states.length) return poseAt(states, robot, player.t, broken, currentMotion());
   const m = app.doc.map;
   const body = [m.start.x, m.start.y, m.start.yaw || 0];
   const contact = Array.from({ length: LEGS }, (_, i) => !broken.has(i + 1));
   return { body, feet: nominalFeet(robot, body), lift: contact.map((c) => (c ? 0 : robot.swing_clearance)), contact, fault: contact.map((c) => !c), support: contact };
 }
 
-Object.assign(ctx, { view, gait, player, methods, run, treeView, editor, compare, currentStates, currentRobot, currentBroken, currentPose });
+Object.assign(ctx, { view, gait, player, methods, run, treeView, editor, compare, currentStates, currentMotion, currentRobot, currentBroken, currentPose });
 ctx.toast = toast;
 ctx.mapPanel = installMapPanel(ctx);
 ctx.legs = installLegPanel(ctx);

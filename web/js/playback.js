@@ -1,11 +1,23 @@
 // Playback of a plan: time t runs from 0 (states[0]) to N (states[N]); transition j plays
 // for t in [j-1, j]. The body follows a quintic in time with zero velocity and acceleration
-// at both ends of each transition (docs/model.md §11); support feet stay put; a swing foot lifts
-// to the clearance height, travels and lands (height 16 c s^2 (1-s)^2 along the same
-// quintic, so it too starts and stops at rest); a fault leg floats with the body, held up.
+// at both ends of each transition (docs/model.md §11); support feet stay put; a swing foot
+// (the planner's gait row says "swing") follows the planner's swing profile (docs/api.md
+// `swing_profile`: the fraction of the way and the height at each sampled time, read here
+// between samples, not recomputed); a leg up at the end (held or broken) lifts to the
+// clearance and floats with the body.
 import { quintic } from './geom.js';
 
-export function poseAt(states, robot, t, broken) {
+// The profile's column `key` at time u in [0, 1], linear between its samples.
+function sampled(profile, key, u) {
+  const ts = profile.t, v = profile[key];
+  const n = ts.length - 1;
+  const x = Math.max(0, Math.min(1, u)) * n;
+  const i = Math.min(n - 1, Math.floor(x));
+  return v[i] + (v[i + 1] - v[i]) * (x - i);
+}
+
+// motion: {gait: the plan's rows (six phase names per transition), swing: its swing_profile}.
+export function poseAt(states, robot, t, broken, motion) {
   const N = states.length - 1;
   const clear = robot.swing_clearance;
   if (N <= 0 || t <= 0) return restPose(states[0], states[1] || null, clear, broken);
@@ -13,6 +25,8 @@ export function poseAt(states, robot, t, broken) {
   const j = Math.floor(t) + 1, u = t - (j - 1);
   if (u < 1e-9) return restPose(states[j - 1], states[j], clear, broken);
   const a = states[j - 1], b = states[j];
+  const row = motion && motion.gait && motion.gait[j - 1];
+  if (!row || !motion.swing) throw new Error(`playback: no gait row or swing profile for transition ${j}`);
   const s = quintic(u);
   const lerp = (p, q) => [p[0] + (q[0] - p[0]) * s, p[1] + (q[1] - p[1]) * s];
   const body = [a.body[0] + (b.body[0] - a.body[0]) * s, a.body[1] + (b.body[1] - a.body[1]) * s, (a.body[2] || 0) + ((b.body[2] || 0) - (a.body[2] || 0)) * s];
@@ -24,13 +38,16 @@ export function poseAt(states, robot, t, broken) {
       continue;
     }
     const isFault = broken.has(i + 1) || (b.fault && b.fault[i]);
-    feet.push(lerp(a.feet[i], b.feet[i]));
-    const z0 = a.contact[i] ? 0 : clear;
-    const z1 = b.contact[i] ? 0 : clear;
-    let z = z0 + (z1 - z0) * s;
-    if (z0 === 0 && z1 === 0) z = 16 * clear * s * s * (1 - s) * (1 - s);
-    else if (z0 === 0 && z1 > 0) z = clear * quintic(Math.min(1, 2 * u)); // lifts and stays up
-    lift.push(z); contact.push(false); fault.push(!!isFault);
+    if (row[i] === 'swing') {
+      const f = sampled(motion.swing, 'along', u);
+      feet.push([a.feet[i][0] + (b.feet[i][0] - a.feet[i][0]) * f, a.feet[i][1] + (b.feet[i][1] - a.feet[i][1]) * f]);
+      lift.push(sampled(motion.swing, 'height', u));
+    } else {
+      // up at the end: lifts (when it was down) and stays up at the clearance
+      feet.push(lerp(a.feet[i], b.feet[i]));
+      lift.push(a.contact[i] ? clear * quintic(Math.min(1, 2 * u)) : clear);
+    }
+    contact.push(false); fault.push(!!isFault);
   }
   return { body, feet, lift, contact, fault, support: b.support ? b.support.slice() : null, transition: j, u };
 }

@@ -19,7 +19,7 @@ export function installPlaybackPanel(ctx) {
     if (document.activeElement !== slider || player.playing) slider.value = String(player.t);
     const k = player.step;
     const states = ctx.currentStates();
-    const pose = n && states ? poseAt(states, ctx.currentRobot(), player.t, ctx.currentBroken()) : null;
+    const pose = n && states ? poseAt(states, ctx.currentRobot(), player.t, ctx.currentBroken(), ctx.currentMotion()) : null;
     $('#step-label').textContent = n ? `step ${k} / ${n}${pose ? ` · x ${fmt(pose.body[0], 2)} m` : ''}` : 'step 0 / 0';
     $('#play').textContent = player.playing ? '▮▮' : '▶';
     $('#play').disabled = n === 0;

@@ -17,7 +17,8 @@ export class RunController {
     this.uiStatus = 'idle';
     this.stream = null;
     this.states = [];
-    this.gaitRows = [];
+    this.gaitRows = [];       // the planner's gait rows (docs/api.md gait_row), transition k at k-1
+    this.swingProfile = null; // the planner's swing profile, from the snapshot
     this.iterations = 0;
     this.queue = [];          // step mode: events waiting to be shown phase by phase
     this.animate = false;
@@ -49,6 +50,7 @@ export class RunController {
     this.tree.reset();
     this.states = [];
     this.gaitRows = [];
+    this.swingProfile = null;
     this.iterations = 0;
     this.oldValues.clear();
     this.highlights = {};
@@ -224,6 +226,7 @@ export class RunController {
     if (ev.master_branch) t.masterBranch = ev.master_branch.slice();
     this.states = (ev.states || []).slice();
     this.gaitRows = [];
+    this.swingProfile = ev.swing_profile || null;
     (ev.gait || []).forEach((row, k) => {
       const index = row.index || k + 1;
       this.gaitRows[index - 1] = row.legs || row;

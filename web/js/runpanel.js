@@ -5,7 +5,6 @@ import { api } from './api.js';
 import { $, $$, toast, fmt, fmtCount, download, downloadBlob, setText, setDisabled } from './ui.js';
 import { validateMap } from './mapmodel.js';
 import { NONE } from './tree.js';
-import { gaitFromStates, faultSteps } from './gaitchart.js';
 import { summary } from './compare.js';
 
 export function installRunPanel(ctx) {
@@ -130,7 +129,7 @@ export function installRunPanel(ctx) {
   function onFinished(r) {
     const plan = r.plan;
     if (plan && plan.states) {
-      gait.set(gaitFromStates(plan.states, faultSteps(plan) || new Set(plan.broken_legs || run.brokenAtStart || [])));
+      gait.set(plan.gait);
       player.load(plan.states);
       const pending = app.pendingStep;
       app.pendingStep = undefined;

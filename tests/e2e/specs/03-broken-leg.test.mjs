@@ -22,7 +22,7 @@ test('a broken leg is never a support leg in the gait chart', async () => {
     assert.equal(s.gaitColumns, s.committedSteps);
     const row = s.gait[1];
     assert.equal(row.length, s.committedSteps);
-    assert.ok(row.every((c) => c === 'fault' || c === 'swing'), `L2 cells: ${[...new Set(row)].join(',')}`);
+    assert.ok(row.every((c) => c === 'broken' || c === 'swing'), `L2 cells: ${[...new Set(row)].join(',')}`);
     assert.ok(!row.includes('support'));
     // the other legs do support
     assert.ok(s.gait[0].includes('support'));

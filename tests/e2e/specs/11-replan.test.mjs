@@ -35,8 +35,8 @@ function checkContinued(oldPlan, newPlan, k, leg, s) {
   // the gait chart: columns 1..k as before; from the lift on the leg's cells are red
   const row = s.gait[leg - 1];
   assert.equal(row.length, newPlan.states.length - 1);
-  assert.ok(row.slice(k + lifted).every((c) => c === 'fault'), `L${leg} after its lift: ${row.slice(k).join(',')}`);
-  assert.ok(row.slice(k, k + lifted).every((c) => c === 'support'), `L${leg} carries load until lifted: ${row.slice(k).join(',')}`);
+  assert.ok(row.slice(k + lifted).every((c) => c === 'broken'), `L${leg} after its lift: ${row.slice(k).join(',')}`);
+  assert.ok(row.slice(k, k + lifted).every((c) => c === 'broken_support'), `L${leg} carries load until lifted: ${row.slice(k).join(',')}`);
   assert.equal(s.playback.step, k, 'the playback stands at the step of the fault');
 }
 
