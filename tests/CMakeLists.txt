@@ -12,6 +12,7 @@ add_executable(planner_tests
   planner/footholds_test.cpp
   planner/policy_test.cpp
   planner/reference_feasibility.cpp
+  planner/gait_chart_test.cpp
 )
 target_link_libraries(planner_tests PRIVATE hexplan_io GTest::gtest_main hexplan_warnings)
 target_compile_definitions(planner_tests PRIVATE HEXPLAN_SOURCE_ROOT="${HEXPLAN_SOURCE_ROOT}")
