@@ -51,35 +51,38 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     next.foot[i] = kNoFoothold;
     if (has_leg(x.broken, i)) continue;  // a broken leg is lifted for good, never lands again
     const AnnularSector ws = workspace(i, next.body);
-    scratch_ids_.clear();
-    terrain_.query(ws, scratch_ids_);
     auto& cand = scratch_candidates_[i];
     cand.clear();
     const Vec2 nominal = next.body + nominal_offset_[i];
-    for (FootholdId id : scratch_ids_) {
-      bool occupied = false;  // a support foot already stands there
-      for (int j = 0; j < n_occupied; ++j) occupied = occupied || occupied_ids[j] == id;
-      if (occupied) continue;
-      const Vec2& p = terrain_.foothold(id);
-      cand.push_back({id, ws.exit_distance(p, back), (p - nominal).norm()});
-    }
+    terrain_.for_each_in(ws, [&](FootholdId id, const Vec2& p) {
+      for (int j = 0; j < n_occupied; ++j)
+        if (occupied_ids[j] == id) return;  // a support foot already stands there
+      cand.push_back({id, ws.exit_distance_inside(p, back), (p - nominal).norm()});
+    });
     if (cand.empty()) {
       if (!fault_tolerant) return false;
       continue;  // environmental fault leg: held up, floats at its nominal position
     }
-    std::sort(cand.begin(), cand.end(), [&](const Candidate& a, const Candidate& b) {
-      if (a.km != b.km) return a.km > b.km;
-      if (a.nominal != b.nominal) return a.nominal < b.nominal;
-      const Vec2 &pa = terrain_.foothold(a.id), &pb = terrain_.foothold(b.id);
-      return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
-    });
     swing[n_swing++] = i;
     product = std::min(product * static_cast<long>(cand.size()), kExhaustiveCombinations + 1);
   }
+  // Candidates best kinematic margin first; ties: nearer the nominal foothold, then lower x,
+  // then lower y. Distinct footholds differ in position, so this is a strict total order and
+  // the kept prefix does not depend on the order the terrain listed them in: above 64
+  // combinations only the top k of each leg are ordered (the rest is never read).
+  const auto better = [&](const Candidate& a, const Candidate& b) {
+    if (a.km != b.km) return a.km > b.km;
+    if (a.nominal != b.nominal) return a.nominal < b.nominal;
+    const Vec2 &pa = terrain_.foothold(a.id), &pb = terrain_.foothold(b.id);
+    return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
+  };
   std::array<int, kLegs> size{};
   for (int k = 0; k < n_swing; ++k) {
-    const int n = static_cast<int>(scratch_candidates_[swing[k]].size());
+    auto& cand = scratch_candidates_[swing[k]];
+    const int n = static_cast<int>(cand.size());
     size[k] = product > kExhaustiveCombinations ? std::min(n, params_.foothold_top_k) : n;
+    if (size[k] == n) std::sort(cand.begin(), cand.end(), better);
+    else std::partial_sort(cand.begin(), cand.begin() + size[k], cand.end(), better);
   }
 
   // Exhaustive search over the (kept) combinations; the best `count` distinct ones win.

@@ -33,16 +33,7 @@ AnnularSector::AnnularSector(const Vec2& apex_, double heading_, double r_min_, 
   box_hi = mx;
 }
 
-bool AnnularSector::contains(const Vec2& p, double tol) const {
-  const Vec2 q = p - apex;
-  const double r2 = q.squaredNorm();
-  const double lo = std::max(0.0, r_min - tol), hi = r_max + tol;
-  if (r2 < lo * lo || r2 > hi * hi) return false;
-  return cross(ray_lo, q) >= -tol && cross(q, ray_hi) >= -tol;
-}
-
-double AnnularSector::exit_distance(const Vec2& p, const Vec2& dir, double tol) const {
-  if (!contains(p, tol)) return 0.0;
+double AnnularSector::exit_distance_inside(const Vec2& p, const Vec2& dir) const {
   const Vec2 q = p - apex;
   const double qd = q.dot(dir), qq = q.squaredNorm();
   // Position q + t dir. Outer circle: the larger root of |q + t dir| = r_max.

@@ -2,6 +2,8 @@
 // The simplified single-leg workspace (docs/model.md §2): an annular sector in the ground plane.
 #include "geometry/polygon.h"
 
+#include <algorithm>
+
 namespace hexplan {
 
 // Points q with r_min <= |q - apex| <= r_max whose bearing from the apex lies within
@@ -27,12 +29,22 @@ struct AnnularSector {
   }
 
   // True when p lies in the sector, boundaries included (with tolerance tol, metres).
-  bool contains(const Vec2& p, double tol = 1e-9) const;
+  bool contains(const Vec2& p, double tol = 1e-9) const {
+    const Vec2 q = p - apex;
+    const double r2 = q.squaredNorm();
+    const double lo = std::max(0.0, r_min - tol), hi = r_max + tol;
+    if (r2 < lo * lo || r2 > hi * hi) return false;
+    return cross(ray_lo, q) >= -tol && cross(q, ray_hi) >= -tol;
+  }
 
   // How far p can move along the unit vector dir, starting now, before it leaves the
   // sector: the kinematic margin when dir is minus the body's motion direction. 0 when p
   // is not in the sector (within tol).
-  double exit_distance(const Vec2& p, const Vec2& dir, double tol = 1e-9) const;
+  double exit_distance(const Vec2& p, const Vec2& dir, double tol = 1e-9) const {
+    return contains(p, tol) ? exit_distance_inside(p, dir) : 0.0;
+  }
+  // exit_distance for a point already known to satisfy contains(p, tol) (the same number).
+  double exit_distance_inside(const Vec2& p, const Vec2& dir) const;
 
   // Axis-aligned bounds of the sector: {min, max}.
   std::array<Vec2, 2> bounds() const { return {apex + box_lo, apex + box_hi}; }

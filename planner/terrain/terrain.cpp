@@ -188,12 +188,6 @@ Terrain::Terrain(MapSpec spec, const std::vector<Vec2>& start_pad) : spec_(std::
   build_index();
 }
 
-std::pair<int, int> Terrain::cell_of(const Vec2& p) const {
-  const int cx = std::clamp(static_cast<int>(std::floor((p.x() - origin_.x()) / cell_)), 0, nx_ - 1);
-  const int cy = std::clamp(static_cast<int>(std::floor((p.y() - origin_.y()) / cell_)), 0, ny_ - 1);
-  return {cx, cy};
-}
-
 void Terrain::build_index() {
   Vec2 mn = Vec2::Constant(std::numeric_limits<double>::infinity()), mx = -mn;
   for (const Vec2& p : points_) {

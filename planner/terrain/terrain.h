@@ -4,6 +4,8 @@
 #include "geometry/sector.h"
 #include "terrain/map_spec.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -35,12 +37,34 @@ public:
 
   // The footholds inside the sector, appended to `out` in ascending id order.
   void query(const AnnularSector& sector, std::vector<FootholdId>& out) const;
+  // The same footholds, each passed to visit(id, point) once, in no particular order (no
+  // sort, no buffer): for callers whose result does not depend on the order.
+  template <class Visit>
+  void for_each_in(const AnnularSector& sector, Visit&& visit) const {
+    const auto [mn, mx] = sector.bounds();
+    const auto [x0, y0] = cell_of(mn);
+    const auto [x1, y1] = cell_of(mx);
+    for (int cy = y0; cy <= y1; ++cy) {
+      const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_);
+      for (std::uint32_t k = cell_start_[row + static_cast<std::size_t>(x0)],
+                         end = cell_start_[row + static_cast<std::size_t>(x1) + 1];
+           k < end; ++k) {  // cells x0..x1 of a row are contiguous in the CSR layout
+        const FootholdId id = cell_items_[k];
+        const Vec2& p = points_[static_cast<std::size_t>(id)];
+        if (sector.contains(p)) visit(id, p);
+      }
+    }
+  }
   // The foothold nearest p within tol (m), or kNoFoothold.
   FootholdId find(const Vec2& p, double tol) const;
 
 private:
   void build_index();
-  std::pair<int, int> cell_of(const Vec2& p) const;
+  std::pair<int, int> cell_of(const Vec2& p) const {
+    const int cx = std::clamp(static_cast<int>(std::floor((p.x() - origin_.x()) / cell_)), 0, nx_ - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor((p.y() - origin_.y()) / cell_)), 0, ny_ - 1);
+    return {cx, cy};
+  }
 
   MapSpec spec_;
   std::vector<Vec2> points_;
