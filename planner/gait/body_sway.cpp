@@ -109,17 +109,4 @@ void TransitionModel::choose_heading(const HexState& x, LegMask s, const double*
   }
 }
 
-void TransitionModel::choose_heading_hull(const HexState& x, LegMask s, const ConvexPolygon& hull, HeadingKm& hk,
-                                          SupportOption& out) const {
-  std::array<double, ConvexPolygon::kCapacity> d;
-  std::array<Vec2, ConvexPolygon::kCapacity> e;
-  const int n = hull.size();
-  for (int k = 0; k < n; ++k) {
-    const Vec2 edge = hull[(k + 1) % n] - hull[k];
-    e[k] = edge.normalized();
-    d[k] = cross(e[k], x.body - hull[k]);
-  }
-  choose_heading(x, s, d.data(), e.data(), n, hk, out);
-}
-
 }  // namespace hexplan

@@ -116,9 +116,6 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
   const auto& table = support_state_table();
   std::vector<std::uint32_t>& slots = slot_buffer_;
   slots = slots_by_ground_[x.contact()];
-  std::array<double, kLegs> km;
-  kinematic_margins(x, km);
-  const Vec2 md = motion_direction(x.body);
   if (x.broken & x.contact()) {
     // Broken legs still down: the fault rule needs every support state, so draw from the
     // whole action space (rare: only until those legs are lifted).
@@ -127,10 +124,12 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
     next = scratch_states_[rng.below(static_cast<std::uint32_t>(scratch_states_.size()))];
     return true;
   }
+  StateLines lines;
+  init_lines(x, lines);
   HeadingKm hk;
   HeadingKm* sway = nullptr;
   if (headings_.size() > 1) {
-    init_heading_km(x, md, km, hk);
+    init_heading_km(x, lines.md, lines.km, hk);
     sway = &hk;
   }
   std::array<std::int8_t, kSupportStateCount> known{};  // 0 unknown, 1 feasible, -1 not
@@ -141,7 +140,7 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
     const std::uint32_t pick = rng.below(static_cast<std::uint32_t>(slots.size()));
     const std::uint32_t slot = slots[pick];
     const std::uint32_t k = slot >> 8, j = (slot >> 4) & 0xF, combo = slot & 0xF;
-    if (!known[k]) known[k] = evaluate_support(x, table[k], km, md, true, option[k], sway) ? 1 : -1;
+    if (!known[k]) known[k] = evaluate_support(x, table[k], lines, ReverseEdge::FromTail, true, option[k], sway) ? 1 : -1;
     bool taken = false;
     if (known[k] > 0 && j < static_cast<std::uint32_t>(step_options(option[k].max_step, steps))) {
       landed.clear();
@@ -161,10 +160,10 @@ std::string TransitionModel::scheduled_step(const HexState& x, LegMask support, 
   const LegMask ground = x.contact();
   if (support & ~ground)
     return "support leg " + leg_list(support & ~ground) + " is not on the ground";
-  std::array<double, kLegs> km;
-  kinematic_margins(x, km);
+  StateLines lines;
+  init_lines(x, lines);
   SupportOption opt;
-  if (!evaluate_support(x, support, km, motion_direction(x.body), /*loop_rule=*/false, opt, nullptr)) {
+  if (!evaluate_support(x, support, lines, ReverseEdge::FromTail, /*loop_rule=*/false, opt, nullptr)) {
     std::ostringstream msg;
     msg << "support state " << support_state_string(support) << " leaves the COG a stability margin of "
         << support_margin(x, support, x.body) << " m < BM_min " << params_.bm_min << " m";

@@ -2,6 +2,7 @@
 // broken-leg rule (§7.3), the MCTS step options (§8.4) and why none is feasible (§6.6).
 #include "gait/transition.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -11,120 +12,17 @@ namespace hexplan {
 void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOption>& out,
                                         bool loop_rule) const {
   out.clear();
-  const LegMask ground = x.contact();
-  std::array<double, kLegs> km;
-  kinematic_margins(x, km);
-  const Vec2 md = motion_direction(x.body);
-  // The lines through every ordered pair of ground feet, once per state: the COG's signed
-  // distance to each (d), its rate of change along MD (rate), and the feet strictly to its
-  // right. A pair is an edge of the support polygon of s exactly when both feet are in s
-  // and no foot of s lies to its right; SM_s and AA_s follow without building hulls.
-  constexpr double kOnLine = 1e-9;  // m
-  std::array<std::array<double, kLegs>, kLegs> d, rate;
-  std::array<std::array<Vec2, kLegs>, kLegs> eu;  // unit edge directions (for sway)
-  std::array<std::array<LegMask, kLegs>, kLegs> right{};
-  const bool sway = headings_.size() > 1;
+  StateLines lines;
+  init_lines(x, lines);
   HeadingKm hk;
-  if (sway) init_heading_km(x, md, km, hk);
-  std::array<Vec2, kLegs> p;
-  for (int i = 0; i < kLegs; ++i)
-    if (has_leg(ground, i)) p[i] = terrain_.foothold(x.foot[i]);
-  for (int i = 0; i < kLegs; ++i) {
-    if (!has_leg(ground, i)) continue;
-    for (int j = i + 1; j < kLegs; ++j) {
-      if (!has_leg(ground, j)) continue;
-      const Vec2 e = p[j] - p[i];
-      const double inv_len = 1.0 / e.norm();
-      d[i][j] = cross(e, x.body - p[i]) * inv_len;
-      d[j][i] = -d[i][j];
-      rate[i][j] = cross(e, md) * inv_len;
-      rate[j][i] = -rate[i][j];
-      if (sway) {
-        eu[i][j] = e * inv_len;
-        eu[j][i] = -eu[i][j];
-      }
-      LegMask r = 0, l = 0;
-      for (int k = 0; k < kLegs; ++k) {
-        if (k == i || k == j || !has_leg(ground, k)) continue;
-        const double side = cross(e, p[k] - p[i]) * inv_len;
-        if (side < -kOnLine) r |= leg_bit(k);
-        if (side > kOnLine) l |= leg_bit(k);
-      }
-      right[i][j] = r;
-      right[j][i] = l;
-    }
+  HeadingKm* sway = nullptr;
+  if (headings_.size() > 1) {
+    init_heading_km(x, lines.md, lines.km, hk);
+    sway = &hk;
   }
-  const double bm = params_.bm_min;
-  for (LegMask s : support_state_table()) {
-    if (s & ~ground) continue;  // every support leg must stand on the ground now
-    double sm = std::numeric_limits<double>::infinity();
-    double aa = std::numeric_limits<double>::infinity();
-    double ms = std::numeric_limits<double>::infinity();
-    std::array<int, kLegs> ring;  // the support legs in leg order
-    std::array<double, 2 * kLegs * kLegs> ed;  // the polygon's edges, for the heading rule
-    std::array<Vec2, 2 * kLegs * kLegs> ee;
-    int ne = 0;
-    int m = 0;
-    for (int i = 0; i < kLegs; ++i)
-      if (has_leg(s, i)) {
-        ring[m++] = i;
-        ms = std::min(ms, km[i]);
-      }
-    bool general = !feet_in_angular_order_;
-    if (!general) {
-      // Feet in leg order around the COG: it is strictly inside the polygon exactly when
-      // every angular gap is below pi, i.e. every consecutive pair has d > 0.
-      bool inside = true;
-      for (int k = 0; k < m && inside; ++k) inside = d[ring[k]][ring[(k + 1) % m]] > 0;
-      if (!inside) {
-        if (bm > 0) continue;  // SM <= 0 < BM_min
-        general = true;        // BM_min = 0: the boundary case needs the exact margin
-      } else {
-        for (bool removed = true; removed && m > 3;) {  // drop reflex vertices
-          removed = false;
-          for (int k = 0; k < m; ++k) {
-            const int a = ring[(k + m - 1) % m], b = ring[k], c = ring[(k + 1) % m];
-            if (!has_leg(right[a][c], b)) {
-              for (int j = k; j + 1 < m; ++j) ring[j] = ring[j + 1];
-              --m;
-              removed = true;
-              break;
-            }
-          }
-        }
-        for (int k = 0; k < m; ++k) {
-          const int i = ring[k], j = ring[(k + 1) % m];
-          sm = std::min(sm, d[i][j]);
-          if (rate[i][j] < 0) aa = std::min(aa, (d[i][j] - bm) / -rate[i][j]);
-          if (sway) {
-            ed[ne] = d[i][j];
-            ee[ne++] = eu[i][j];
-          }
-        }
-      }
-    }
-    if (general) {
-      // A pair is an edge exactly when no support foot lies strictly to its right.
-      for (int i = 0; i < kLegs; ++i) {
-        if (!has_leg(s, i)) continue;
-        for (int j = 0; j < kLegs; ++j) {
-          if (j == i || !has_leg(s, j) || (right[i][j] & s)) continue;
-          sm = std::min(sm, d[i][j]);
-          if (rate[i][j] < 0) aa = std::min(aa, (d[i][j] - bm) / -rate[i][j]);
-          if (sway) {
-            ed[ne] = d[i][j];
-            ee[ne++] = eu[i][j];
-          }
-        }
-      }
-    }
-    if (!(sm >= bm - kMarginTolerance)) continue;
-    ms = std::max(0.0, std::min(ms, aa));
-    SupportOption o{s, ms, sm, md, 0.0, -std::numeric_limits<double>::infinity()};
-    if (sway) choose_heading(x, s, ed.data(), ee.data(), ne, hk, o);
-    if (loop_rule && s == x.support && o.max_step < params_.progress_eps) continue;
-    out.push_back(o);
-  }
+  SupportOption o;
+  for (LegMask s : support_state_table())
+    if (evaluate_support(x, s, lines, ReverseEdge::Negated, loop_rule, o, sway)) out.push_back(o);
   apply_fault_rule(x, out);
 }
 
@@ -150,40 +48,107 @@ int TransitionModel::step_options(double max_step, std::array<double, 3>& steps)
   return 3;
 }
 
-bool TransitionModel::evaluate_support(const HexState& x, LegMask s, const std::array<double, kLegs>& km,
-                                       const Vec2& md, bool loop_rule, SupportOption& out, HeadingKm* hk) const {
-  if (s & ~x.contact()) return false;
-  const double bm = params_.bm_min;
-  std::array<Vec2, kLegs> p;
-  int m = 0;
-  double ms = std::numeric_limits<double>::infinity();
+void TransitionModel::init_lines(const HexState& x, StateLines& lines) const {
+  lines.ground = x.contact();
+  lines.body = x.body;
+  kinematic_margins(x, lines.km);
+  lines.md = motion_direction(x.body);
+  lines.known = 0;
   for (int i = 0; i < kLegs; ++i)
-    if (has_leg(s, i)) {
-      p[m++] = terrain_.foothold(x.foot[i]);
-      ms = std::min(ms, km[i]);
-    }
+    if (has_leg(lines.ground, i)) lines.p[i] = terrain_.foothold(x.foot[i]);
+}
+
+void TransitionModel::ensure_line(StateLines& lines, int i, int j) const {
+  if (i > j) std::swap(i, j);
+  const std::uint64_t bit = std::uint64_t{1} << (i * kLegs + j);
+  if (lines.known & bit) return;
+  lines.known |= bit;
+  const auto& p = lines.p;
+  const Vec2 e = p[j] - p[i];
+  const double inv_len = 1.0 / e.norm();
+  lines.inv_len[i][j] = inv_len;
+  lines.d[i][j] = cross(e, lines.body - p[i]) * inv_len;
+  lines.d[j][i] = -lines.d[i][j];
+  lines.tail_d[i][j] = lines.d[i][j];
+  lines.tail_d[j][i] = cross(Vec2(p[i] - p[j]), lines.body - p[j]) * inv_len;
+  lines.rate[i][j] = cross(e, lines.md) * inv_len;
+  lines.rate[j][i] = -lines.rate[i][j];
+  lines.eu[i][j] = e * inv_len;
+  lines.eu[j][i] = -lines.eu[i][j];
+}
+
+bool TransitionModel::strictly_right(const StateLines& lines, int a, int c, int b) {
+  constexpr double kOnLine = 1e-9;  // m: a foot this close to a line counts as on it
+  const int i = std::min(a, c), j = std::max(a, c);
+  const auto& p = lines.p;
+  const double side = cross(Vec2(p[j] - p[i]), p[b] - p[i]) * lines.inv_len[i][j];
+  return a < c ? side < -kOnLine : side > kOnLine;
+}
+
+// The support polygon of s is found from the lines through pairs of its feet, without
+// building a hull: a pair is an edge exactly when no foot of s lies strictly to its right.
+// With the feet in leg order around the COG (feet_in_angular_order_) the COG is strictly
+// inside exactly when every consecutive pair has d > 0, and the edges are the consecutive
+// pairs once reflex feet are dropped; otherwise every ordered pair is tested.
+//
+// Bit identity (why ReverseEdge exists): before the two paths shared this function, the
+// all-states path negated the distance of the line closing the ring (from the highest
+// support leg back to the lowest) and the one-state path computed it from its own tail.
+// The two differ in the last bit, MS_s = AA_s reaches the body position printed in every
+// plan, and both paths reach plans (tree expansion and the free gait the first; rollouts
+// and the periodic gaits the second), so each keeps its rounding. The one-state path also
+// used to find SM_s and AA_s from a hull in the general case (no leg order, or BM_min = 0
+// with the COG on the boundary); it now uses the pair rule too, which equals the hull's
+// margin up to rounding; the corpus of plans (BM_min > 0, the ElSpider's legs in order)
+// never reaches that case. The inside test is the sign of cross(p_a - COG, p_b - COG), as the
+// one-state path had it (the all-states path took the sign of d): the two can disagree only
+// for a COG within rounding of the line a-b, which is then a hull edge with SM_s ~ 0, so
+// with BM_min > kMarginTolerance both reject s.
+bool TransitionModel::evaluate_support(const HexState& x, LegMask s, StateLines& lines, ReverseEdge reverse,
+                                       bool loop_rule, SupportOption& out, HeadingKm* hk) const {
+  if (s & ~lines.ground) return false;  // every support leg must stand on the ground now
+  const double bm = params_.bm_min;
+  const auto& d = reverse == ReverseEdge::Negated ? lines.d : lines.tail_d;
   double sm = std::numeric_limits<double>::infinity();
   double aa = std::numeric_limits<double>::infinity();
-  std::array<double, kLegs> ed;  // the polygon's edges, for the heading rule
-  std::array<Vec2, kLegs> ee;
+  double ms = std::numeric_limits<double>::infinity();
+  std::array<int, kLegs> ring;  // the support legs in leg order
+  std::array<double, 2 * kLegs * kLegs> ed;  // the polygon's edges, for the heading rule
+  std::array<Vec2, 2 * kLegs * kLegs> ee;
   int ne = 0;
-  ConvexPolygon hull;
+  int m = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(s, i)) {
+      ring[m++] = i;
+      ms = std::min(ms, lines.km[i]);
+    }
+  auto edge = [&](int i, int j) {  // the line from foot i to foot j is an edge of the polygon
+    sm = std::min(sm, d[i][j]);
+    if (lines.rate[i][j] < 0) aa = std::min(aa, (d[i][j] - bm) / -lines.rate[i][j]);
+    if (hk) {
+      ed[ne] = d[i][j];
+      ee[ne++] = lines.eu[i][j];
+    }
+  };
   bool general = !feet_in_angular_order_;
   if (!general) {
-    bool inside = true;  // feet in leg order around the COG: every angular gap below pi
-    for (int k = 0; k < m && inside; ++k) inside = cross(p[k] - x.body, p[(k + 1) % m] - x.body) > 0;
+    bool inside = true;  // every angular gap below pi (the sign of d, without the line)
+    for (int k = 0; k < m && inside; ++k) {
+      const Vec2& a = lines.p[ring[k]];
+      const Vec2& b = lines.p[ring[(k + 1) % m]];
+      inside = cross(Vec2(a - lines.body), Vec2(b - lines.body)) > 0;
+    }
     if (!inside) {
-      if (bm > 0) return false;
-      general = true;
+      if (bm > 0) return false;  // SM <= 0 < BM_min
+      general = true;            // BM_min = 0: the boundary case needs the exact margin
     } else {
-      constexpr double kOnLine = 1e-9;  // m, as in feasible_supports
       for (bool removed = true; removed && m > 3;) {  // drop reflex vertices
         removed = false;
         for (int k = 0; k < m; ++k) {
-          const Vec2 &a = p[(k + m - 1) % m], &b = p[k], &c = p[(k + 1) % m];
-          const Vec2 e = c - a;
-          if (cross(e, b - a) / e.norm() >= -kOnLine) {
-            for (int j = k; j + 1 < m; ++j) p[j] = p[j + 1];
+          const int a = ring[(k + m - 1) % m], b = ring[k], c = ring[(k + 1) % m];
+          ensure_line(lines, a, c);
+          if (!strictly_right(lines, a, c, b)) {
+            for (int j = k; j + 1 < m; ++j) ring[j] = ring[j + 1];
             --m;
             removed = true;
             break;
@@ -191,30 +156,28 @@ bool TransitionModel::evaluate_support(const HexState& x, LegMask s, const std::
         }
       }
       for (int k = 0; k < m; ++k) {
-        const Vec2 e = p[(k + 1) % m] - p[k];
-        const double inv_len = 1.0 / e.norm();
-        const double d = cross(e, x.body - p[k]) * inv_len, rate = cross(e, md) * inv_len;
-        sm = std::min(sm, d);
-        if (rate < 0) aa = std::min(aa, (d - bm) / -rate);
-        if (hk) {
-          ed[ne] = d;
-          ee[ne++] = e * inv_len;
-        }
+        ensure_line(lines, ring[k], ring[(k + 1) % m]);
+        edge(ring[k], ring[(k + 1) % m]);
       }
     }
   }
   if (general) {
-    hull = convex_hull(p.data(), m);
-    sm = stability_margin(hull, x.body);
-    aa = advance_amount(hull, x.body, md, bm);
+    for (int i = 0; i < kLegs; ++i) {
+      if (!has_leg(s, i)) continue;
+      for (int j = 0; j < kLegs; ++j) {
+        if (j == i || !has_leg(s, j)) continue;
+        ensure_line(lines, i, j);
+        bool is_edge = true;  // no foot of s strictly to its right
+        for (int k = 0; k < kLegs && is_edge; ++k)
+          is_edge = k == i || k == j || !has_leg(s, k) || !strictly_right(lines, i, j, k);
+        if (is_edge) edge(i, j);
+      }
+    }
   }
   if (!(sm >= bm - kMarginTolerance)) return false;
   ms = std::max(0.0, std::min(ms, aa));
-  SupportOption o{s, ms, sm, md, 0.0, -std::numeric_limits<double>::infinity()};
-  if (hk) {
-    if (general) choose_heading_hull(x, s, hull, *hk, o);
-    else choose_heading(x, s, ed.data(), ee.data(), ne, *hk, o);
-  }
+  SupportOption o{s, ms, sm, lines.md, 0.0, -std::numeric_limits<double>::infinity()};
+  if (hk) choose_heading(x, s, ed.data(), ee.data(), ne, *hk, o);
   if (loop_rule && s == x.support && o.max_step < params_.progress_eps) return false;
   out = o;
   return true;

@@ -193,9 +193,38 @@ private:
     };
     std::array<Edges, kLegs> next;
   };
-  // Feasibility, SM_s and MS_s of one support state (the rules of feasible_supports).
-  bool evaluate_support(const HexState& x, LegMask s, const std::array<double, kLegs>& km, const Vec2& md,
-                        bool loop_rule, SupportOption& out, HeadingKm* hk) const;
+  // What every support state evaluated at one state x shares (docs/model.md §6.1): the
+  // feet on the ground, their KM along MD, MD itself, and the lines through pairs of
+  // ground feet, each computed on first use and kept for the other support states.
+  struct StateLines {
+    LegMask ground = 0;
+    Vec2 body = Vec2::Zero(), md = Vec2::Zero();
+    std::array<double, kLegs> km;
+    std::array<Vec2, kLegs> p;  // ground feet, by leg
+    std::uint64_t known = 0;    // bit i * kLegs + j (i < j): the pair's line is computed
+    // For the ordered pair (i, j): the COG's signed distance to the line from foot i to
+    // foot j (positive: COG to its left), its rate of change along MD, and the unit
+    // direction. d[j][i] = -d[i][j] (i < j); tail_d[j][i] is the same distance computed
+    // from foot j (its own tail) rather than negated. inv_len[i][j] (i < j): 1 / |p_j - p_i|.
+    std::array<std::array<double, kLegs>, kLegs> d, tail_d, rate, inv_len;
+    std::array<std::array<Vec2, kLegs>, kLegs> eu;
+  };
+  // How the distance of a line from a higher-numbered foot to a lower one is rounded: as
+  // the negation of the reverse line (the all-states path, feasible_supports) or from its
+  // own tail foot (the one-state path of random_step and scheduled_step). Equal up to the
+  // last bit; both are kept so that every plan stays byte-identical (see the comment at
+  // evaluate_support).
+  enum class ReverseEdge { Negated, FromTail };
+  void init_lines(const HexState& x, StateLines& lines) const;
+  void ensure_line(StateLines& lines, int i, int j) const;
+  // Whether ground foot b lies strictly to the right of the line from foot a to foot c
+  // (farther than 1e-9 m; the side measured from the lower-numbered of a and c).
+  static bool strictly_right(const StateLines& lines, int a, int c, int b);
+  // Feasibility, SM_s, MS_s and (with hk) the heading of one support state s at x: the one
+  // rule behind feasible_supports, random_step and scheduled_step. False when s is not
+  // feasible (a support leg up, SM_s < BM_min, or the loop rule).
+  bool evaluate_support(const HexState& x, LegMask s, StateLines& lines, ReverseEdge reverse, bool loop_rule,
+                        SupportOption& out, HeadingKm* hk) const;
   void init_heading_km(const HexState& x, const Vec2& md, const std::array<double, kLegs>& km0, HeadingKm& hk) const;
   double heading_km(const HexState& x, HeadingKm& hk, int h, int leg) const;
   // Picks the heading of support state s (rule of §7.1) from its polygon's edges: the
@@ -203,9 +232,6 @@ private:
   // max_step of `out` (its max_step holds MS_s along MD on entry).
   void choose_heading(const HexState& x, LegMask s, const double* d, const Vec2* e, int n_edges,
                       HeadingKm& hk, SupportOption& out) const;
-  // The same for a support polygon given as a hull (the general path).
-  void choose_heading_hull(const HexState& x, LegMask s, const ConvexPolygon& hull, HeadingKm& hk,
-                           SupportOption& out) const;
   // The broken-leg rule (§7.3): the broken legs still on the ground are lifted together at
   // the first transition that can lift them all; until then they are support legs.
   void apply_fault_rule(const HexState& x, std::vector<SupportOption>& out) const;
