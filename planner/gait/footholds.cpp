@@ -41,6 +41,7 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   for (int j = 0; j < kLegs; ++j)
     if (has_leg(s, j)) occupied_ids[n_occupied++] = x.foot[j];
   std::array<int, kLegs> swing{};
+  std::array<AnnularSector, kLegs> sectors;
   int n_swing = 0;
   long product = 1;
   for (int i = 0; i < kLegs; ++i) {
@@ -50,14 +51,30 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     }
     next.foot[i] = kNoFoothold;
     if (has_leg(x.broken, i)) continue;  // a broken leg is lifted for good, never lands again
-    const AnnularSector ws = workspace(i, next.body);
+    const AnnularSector& ws = sectors[i] = workspace(i, next.body);
     auto& cand = scratch_candidates_[i];
     cand.clear();
-    const Vec2 nominal = next.body + nominal_offset_[i];
+    // An upper bound on each candidate's KM without its square root and divisions, padded
+    // far beyond rounding, that spares the exact KM of most candidates when only the top k
+    // are kept. KM = max(0, min(t_outer, t_inner, t_lo, t_hi)) (exit_distance_inside), and
+    // with q = p - apex, qd = q.back, h2 = |q|^2 - qd^2: t_outer = -qd + sqrt(r_max^2 - h2)
+    // <= -qd + r_max - h2 / (2 r_max) (sqrt concave), and each ray term is linear in q.
+    const double rate_lo = cross(ws.ray_lo, back), rate_hi = cross(back, ws.ray_hi);
+    const double inv_lo = rate_lo < 0 ? -1.0 / rate_lo : 0.0, inv_hi = rate_hi < 0 ? -1.0 / rate_hi : 0.0;
+    const double half_inv_r = 0.5 / ws.r_max;
     terrain_.for_each_in(ws, [&](FootholdId id, const Vec2& p) {
       for (int j = 0; j < n_occupied; ++j)
         if (occupied_ids[j] == id) return;  // a support foot already stands there
-      cand.push_back({id, ws.exit_distance_inside(p, back), (p - nominal).norm()});
+      const Vec2 q = p - ws.apex;
+      const double qd = q.dot(back);
+      double t = -qd + ws.r_max - (q.squaredNorm() - qd * qd) * half_inv_r;
+      if (rate_lo < 0) t = std::min(t, cross(ws.ray_lo, q) * inv_lo);
+      if (rate_hi < 0) t = std::min(t, cross(q, ws.ray_hi) * inv_hi);
+      // (Filled in place: a pushed temporary costs a store-forwarding stall per point.)
+      Candidate& c = cand.emplace_back();
+      c.id = id;
+      c.km = 0;
+      c.km_bound = std::max(0.0, t) * (1 + 1e-12) + 1e-7;
     });
     if (cand.empty()) {
       if (!fault_tolerant) return false;
@@ -70,19 +87,42 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   // then lower y. Distinct footholds differ in position, so this is a strict total order and
   // the kept prefix does not depend on the order the terrain listed them in: above 64
   // combinations only the top k of each leg are ordered (the rest is never read).
+  // The distance to the nominal foothold is computed only for a tie in KM.
+  Vec2 nominal = Vec2::Zero();  // the nominal foothold of the leg being ordered
   const auto better = [&](const Candidate& a, const Candidate& b) {
     if (a.km != b.km) return a.km > b.km;
-    if (a.nominal != b.nominal) return a.nominal < b.nominal;
     const Vec2 &pa = terrain_.foothold(a.id), &pb = terrain_.foothold(b.id);
+    const double na = (pa - nominal).norm(), nb = (pb - nominal).norm();
+    if (na != nb) return na < nb;
     return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
   };
   std::array<int, kLegs> size{};
   for (int k = 0; k < n_swing; ++k) {
     auto& cand = scratch_candidates_[swing[k]];
+    nominal = next.body + nominal_offset_[swing[k]];
+    const AnnularSector& ws = sectors[swing[k]];
     const int n = static_cast<int>(cand.size());
     size[k] = product > kExhaustiveCombinations ? std::min(n, params_.foothold_top_k) : n;
-    if (size[k] == n) std::sort(cand.begin(), cand.end(), better);
-    else std::partial_sort(cand.begin(), cand.begin() + size[k], cand.end(), better);
+    if (size[k] == n || size[k] > 16) {
+      for (Candidate& c : cand) c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
+      if (size[k] == n) std::sort(cand.begin(), cand.end(), better);
+      else std::partial_sort(cand.begin(), cand.begin() + size[k], cand.end(), better);
+      continue;
+    }
+    // The top size[k] in order, kept by insertion; a candidate whose KM bound is below the
+    // last kept KM cannot enter (it is worse by KM), so its exact KM is never needed.
+    const int keep = size[k];
+    std::array<Candidate, 16> top;
+    int n_top = 0;
+    for (Candidate& c : cand) {
+      if (n_top == keep && c.km_bound < top[keep - 1].km) continue;
+      c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
+      if (n_top == keep && !better(c, top[keep - 1])) continue;
+      int pos = n_top < keep ? n_top++ : keep - 1;
+      for (; pos > 0 && better(c, top[pos - 1]); --pos) top[pos] = top[pos - 1];
+      top[pos] = c;
+    }
+    std::copy(top.begin(), top.begin() + keep, cand.begin());
   }
 
   // Exhaustive search over the (kept) combinations; the best `count` distinct ones win.
@@ -128,14 +168,23 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   while (true) {
     bool distinct = true;
     double km_sum = 0;
-    for (int k = 0; k < n_swing && distinct; ++k) {
+    for (int k = 0; k < n_swing; ++k) {
       const Candidate& c = scratch_candidates_[swing[k]][pick[k]];
       for (int j = 0; j < k; ++j) distinct = distinct && scratch_candidates_[swing[j]][pick[j]].id != c.id;
       km_sum += c.km;
     }
     const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
     const bool hopeless = n_best == count && params_.w_km * mean_km + params_.w_sm * sm_bound <= best[count - 1].score;
-    if (distinct && !hopeless) {
+    if (hopeless && params_.w_km >= 0) {
+      // Candidates come in non-increasing KM, and rounding is monotone, so every later
+      // combination that agrees with this one before its last nonzero pick t (and has any
+      // picks after t, all of which now stand at 0) has a KM sum <= this one's: hopeless
+      // too, against scores that only grow. Skip them: the same result, fewer polygons.
+      int t = n_swing - 1;
+      while (t > 0 && pick[t] == 0) --t;
+      if (t <= 0 && pick[0] == 0) break;  // every combination left is hopeless
+      for (int k = std::max(t, 0); k < n_swing; ++k) pick[k] = size[k] - 1;
+    } else if (distinct) {
       for (int k = 0; k < n_swing; ++k) by_leg[swing[k]] = terrain_.foothold(scratch_candidates_[swing[k]][pick[k]].id);
       int n = 0;
       for (int i = 0; i < kLegs; ++i)

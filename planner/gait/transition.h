@@ -174,8 +174,8 @@ public:
 private:
   struct Candidate {
     FootholdId id;
-    double km;       // kinematic margin after landing, m
-    double nominal;  // distance to the nominal foothold, m (tie-break)
+    double km;        // kinematic margin after landing, m (computed only when needed)
+    double km_bound;  // m, an upper bound on km
   };
   void kinematic_margins(const HexState& x, std::array<double, kLegs>& km) const;
   // KM of the ground feet along every heading (row h: heading headings_[h]), lazily.

@@ -3,6 +3,7 @@
 #include "geometry/polygon.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace hexplan {
 
@@ -44,7 +45,21 @@ struct AnnularSector {
     return contains(p, tol) ? exit_distance_inside(p, dir) : 0.0;
   }
   // exit_distance for a point already known to satisfy contains(p, tol) (the same number).
-  double exit_distance_inside(const Vec2& p, const Vec2& dir) const;
+  double exit_distance_inside(const Vec2& p, const Vec2& dir) const {
+    const Vec2 q = p - apex;
+    const double qd = q.dot(dir), qq = q.squaredNorm();
+    // Position q + t dir. Outer circle: the larger root of |q + t dir| = r_max.
+    double t = -qd + std::sqrt(std::max(0.0, qd * qd - qq + r_max * r_max));
+    // Inner circle: entered at the smaller root when moving towards the apex.
+    const double disc_in = qd * qd - qq + r_min * r_min;
+    if (r_min > 0 && disc_in > 0 && qd < 0) t = std::min(t, -qd - std::sqrt(disc_in));
+    // The two bounding rays through the apex (inside: cross(lo, q) >= 0, cross(q, hi) >= 0).
+    const double rate_lo = cross(ray_lo, dir);
+    if (rate_lo < 0) t = std::min(t, cross(ray_lo, q) / -rate_lo);
+    const double rate_hi = cross(dir, ray_hi);
+    if (rate_hi < 0) t = std::min(t, cross(q, ray_hi) / -rate_hi);
+    return std::max(0.0, t);
+  }
 
   // Axis-aligned bounds of the sector: {min, max}.
   std::array<Vec2, 2> bounds() const { return {apex + box_lo, apex + box_hi}; }

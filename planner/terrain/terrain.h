@@ -46,12 +46,15 @@ public:
     const auto [x1, y1] = cell_of(mx);
     for (int cy = y0; cy <= y1; ++cy) {
       const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_);
-      for (std::uint32_t k = cell_start_[row + static_cast<std::size_t>(x0)],
-                         end = cell_start_[row + static_cast<std::size_t>(x1) + 1];
-           k < end; ++k) {  // cells x0..x1 of a row are contiguous in the CSR layout
-        const FootholdId id = cell_items_[k];
-        const Vec2& p = points_[static_cast<std::size_t>(id)];
-        if (sector.contains(p)) visit(id, p);
+      for (int cx = x0; cx <= x1; ++cx) {
+        const std::size_t c = row + static_cast<std::size_t>(cx);
+        // The cell test pays for itself only on cells of several points.
+        if (cell_start_[c + 1] - cell_start_[c] >= 4 && cell_outside(sector, cx, cy)) continue;
+        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const FootholdId id = cell_items_[k];
+          const Vec2& p = points_[static_cast<std::size_t>(id)];
+          if (sector.contains(p)) visit(id, p);
+        }
       }
     }
   }
@@ -60,6 +63,29 @@ public:
 
 private:
   void build_index();
+  // True only when no point of cell (cx, cy) can pass sector.contains (default tolerance):
+  // the cell, widened by 1e-6 m against rounding in cell_of, lies beyond the outer circle,
+  // inside the inner one, or wholly outside one of the bounding rays. A cheap skip that
+  // never drops a point contains() would keep.
+  bool cell_outside(const AnnularSector& sector, int cx, int cy) const {
+    constexpr double kWiden = 1e-6, kTol = 1e-9;  // m
+    const double x0 = origin_.x() + cx * cell_ - kWiden - sector.apex.x();
+    const double x1 = origin_.x() + (cx + 1) * cell_ + kWiden - sector.apex.x();
+    const double y0 = origin_.y() + cy * cell_ - kWiden - sector.apex.y();
+    const double y1 = origin_.y() + (cy + 1) * cell_ + kWiden - sector.apex.y();
+    const double nx = x0 > 0 ? x0 : (x1 < 0 ? -x1 : 0.0), ny = y0 > 0 ? y0 : (y1 < 0 ? -y1 : 0.0);
+    const double out = sector.r_max + kTol + kWiden;
+    if (nx * nx + ny * ny > out * out) return true;  // beyond the outer circle
+    const double fx = std::max(-x0, x1), fy = std::max(-y0, y1);
+    const double in = sector.r_min - kTol - kWiden;
+    if (in > 0 && fx * fx + fy * fy < in * in) return true;  // inside the inner circle
+    const double lim = -kTol - kWiden;
+    const Vec2 &lo = sector.ray_lo, &hi = sector.ray_hi;
+    auto right_of_lo = [&](double x, double y) { return lo.x() * y - lo.y() * x < lim; };
+    auto left_of_hi = [&](double x, double y) { return x * hi.y() - y * hi.x() < lim; };
+    if (right_of_lo(x0, y0) && right_of_lo(x1, y0) && right_of_lo(x0, y1) && right_of_lo(x1, y1)) return true;
+    return left_of_hi(x0, y0) && left_of_hi(x1, y0) && left_of_hi(x0, y1) && left_of_hi(x1, y1);
+  }
   std::pair<int, int> cell_of(const Vec2& p) const {
     const int cx = std::clamp(static_cast<int>(std::floor((p.x() - origin_.x()) / cell_)), 0, nx_ - 1);
     const int cy = std::clamp(static_cast<int>(std::floor((p.y() - origin_.y()) / cell_)), 0, ny_ - 1);

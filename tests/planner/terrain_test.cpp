@@ -171,3 +171,41 @@ TEST(TerrainRows, AMapPastTheComplexityLimitIsRefusedNamingIt) {
     EXPECT_NE(what.find("50000000 shape tests"), std::string::npos) << what;
   }
 }
+
+// Terrain::for_each_in (the foothold search's query: no buffer, no sort, whole grid cells
+// outside the sector skipped) visits exactly the footholds of the definition: every point
+// of the map for which AnnularSector::contains holds, each once. Sectors of every size and
+// heading, among them ones whose arcs and rays pass exactly through grid points (apex on
+// the grid, radii and ray directions at grid multiples), where the tolerance decides.
+TEST(TerrainQuery, ForEachInVisitsExactlyThePointsTheSectorContains) {
+  Rng rng(20261216);
+  MapSpec m;
+  m.resolution = 0.05;
+  m.regions.push_back(rect(-2, -2, 2, 2));
+  for (int k = 0; k < 300; ++k) m.points.push_back(Vec2(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)));
+  const Terrain t(m, {});
+  int visited_total = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const bool on_grid = trial % 2 == 0;
+    const Vec2 apex = on_grid ? Vec2(std::round(rng.uniform(-2, 2) / 0.05) * 0.05, std::round(rng.uniform(-2, 2) / 0.05) * 0.05)
+                              : Vec2(rng.uniform(-2.2, 2.2), rng.uniform(-2.2, 2.2));
+    const double heading = on_grid ? (trial % 8) * M_PI / 4 : rng.uniform(-M_PI, M_PI);
+    const double r_min = trial % 3 == 0 ? 0.0 : (on_grid ? 0.05 * (1 + trial % 5) : rng.uniform(0, 0.5));
+    const double r_max = on_grid ? r_min + 0.05 * (2 + trial % 17) : r_min + rng.uniform(0.05, 1.5);
+    const double half = on_grid ? M_PI / 4 * (1 + trial % 2) : rng.uniform(0.05, M_PI / 2);
+    const AnnularSector sector(apex, heading, r_min, r_max, half);
+    std::set<FootholdId> expected;
+    for (std::size_t id = 0; id < t.size(); ++id)
+      if (sector.contains(t.footholds()[id])) expected.insert(static_cast<FootholdId>(id));
+    std::multiset<FootholdId> seen;
+    t.for_each_in(sector, [&](FootholdId id, const Vec2& p) {
+      EXPECT_EQ(p, t.foothold(id));
+      seen.insert(id);
+    });
+    EXPECT_EQ(std::set<FootholdId>(seen.begin(), seen.end()), expected);
+    EXPECT_EQ(seen.size(), expected.size());  // each once
+    visited_total += static_cast<int>(seen.size());
+  }
+  EXPECT_GT(visited_total, 1000);  // the sectors do hold points (not a vacuous comparison)
+}
