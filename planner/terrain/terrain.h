@@ -4,6 +4,8 @@
 #include "geometry/sector.h"
 #include "terrain/map_spec.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -35,12 +37,60 @@ public:
 
   // The footholds inside the sector, appended to `out` in ascending id order.
   void query(const AnnularSector& sector, std::vector<FootholdId>& out) const;
+  // The same footholds, each passed to visit(id, point) once, in no particular order (no
+  // sort, no buffer): for callers whose result does not depend on the order.
+  template <class Visit>
+  void for_each_in(const AnnularSector& sector, Visit&& visit) const {
+    const auto [mn, mx] = sector.bounds();
+    const auto [x0, y0] = cell_of(mn);
+    const auto [x1, y1] = cell_of(mx);
+    for (int cy = y0; cy <= y1; ++cy) {
+      const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_);
+      for (int cx = x0; cx <= x1; ++cx) {
+        const std::size_t c = row + static_cast<std::size_t>(cx);
+        // The cell test pays for itself only on cells of several points.
+        if (cell_start_[c + 1] - cell_start_[c] >= 4 && cell_outside(sector, cx, cy)) continue;
+        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const FootholdId id = cell_items_[k];
+          const Vec2& p = points_[static_cast<std::size_t>(id)];
+          if (sector.contains(p)) visit(id, p);
+        }
+      }
+    }
+  }
   // The foothold nearest p within tol (m), or kNoFoothold.
   FootholdId find(const Vec2& p, double tol) const;
 
 private:
   void build_index();
-  std::pair<int, int> cell_of(const Vec2& p) const;
+  // True only when no point of cell (cx, cy) can pass sector.contains (default tolerance):
+  // the cell, widened by 1e-6 m against rounding in cell_of, lies beyond the outer circle,
+  // inside the inner one, or wholly outside one of the bounding rays. A cheap skip that
+  // never drops a point contains() would keep.
+  bool cell_outside(const AnnularSector& sector, int cx, int cy) const {
+    constexpr double kWiden = 1e-6, kTol = 1e-9;  // m
+    const double x0 = origin_.x() + cx * cell_ - kWiden - sector.apex.x();
+    const double x1 = origin_.x() + (cx + 1) * cell_ + kWiden - sector.apex.x();
+    const double y0 = origin_.y() + cy * cell_ - kWiden - sector.apex.y();
+    const double y1 = origin_.y() + (cy + 1) * cell_ + kWiden - sector.apex.y();
+    const double nx = x0 > 0 ? x0 : (x1 < 0 ? -x1 : 0.0), ny = y0 > 0 ? y0 : (y1 < 0 ? -y1 : 0.0);
+    const double out = sector.r_max + kTol + kWiden;
+    if (nx * nx + ny * ny > out * out) return true;  // beyond the outer circle
+    const double fx = std::max(-x0, x1), fy = std::max(-y0, y1);
+    const double in = sector.r_min - kTol - kWiden;
+    if (in > 0 && fx * fx + fy * fy < in * in) return true;  // inside the inner circle
+    const double lim = -kTol - kWiden;
+    const Vec2 &lo = sector.ray_lo, &hi = sector.ray_hi;
+    auto right_of_lo = [&](double x, double y) { return lo.x() * y - lo.y() * x < lim; };
+    auto left_of_hi = [&](double x, double y) { return x * hi.y() - y * hi.x() < lim; };
+    if (right_of_lo(x0, y0) && right_of_lo(x1, y0) && right_of_lo(x0, y1) && right_of_lo(x1, y1)) return true;
+    return left_of_hi(x0, y0) && left_of_hi(x1, y0) && left_of_hi(x0, y1) && left_of_hi(x1, y1);
+  }
+  std::pair<int, int> cell_of(const Vec2& p) const {
+    const int cx = std::clamp(static_cast<int>(std::floor((p.x() - origin_.x()) / cell_)), 0, nx_ - 1);
+    const int cy = std::clamp(static_cast<int>(std::floor((p.y() - origin_.y()) / cell_)), 0, ny_ - 1);
+    return {cx, cy};
+  }
 
   MapSpec spec_;
   std::vector<Vec2> points_;
