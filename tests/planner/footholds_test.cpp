@@ -250,6 +250,7 @@ double brute_margin(std::vector<Vec2> pts, const Vec2& p) {
 struct Scored {
   double score, sm;
   std::array<FootholdId, kLegs> foot;
+  bool keeps_next_lift = true;  // the extended rule below
 };
 
 // docs/model.md §6.3-§6.4 read literally: the candidates of each swing leg (free terrain
@@ -258,8 +259,14 @@ struct Scored {
 // combination of distinct points scored 0.7 mean KM + 0.3 SM over all feet on the ground;
 // the best `count`, ties in enumeration order (the last swing leg fastest). A leg with no
 // candidate is held up; a broken leg stays up. Empty: no combination.
+// With `next_lift` (the extended model with body sway, §6.3) and four or five feet down
+// after landing, the margin term is SM' in the polygon without R, the support leg of least
+// KM at the new pose (a broken one first; lower number on ties), and every landing after
+// which R can still be lifted (SM' >= BM_min) ranks before every one after which it cannot;
+// the recorded margin stays SM over every foot.
 std::vector<Scored> brute_land(const Robot& robot, const Terrain& terrain, const Params& params, const HexState& x,
-                               const SupportOption& opt, double step, int count, bool* top_k = nullptr) {
+                               const SupportOption& opt, double step, int count, bool* top_k = nullptr,
+                               bool next_lift = false) {
   const Vec2 body = x.body + step * opt.dir;
   const Vec2 goal = terrain.spec().goal;
   const Vec2 md = (goal - body).norm() > 1e-12 ? Vec2((goal - body).normalized()) : Vec2(1, 0);
@@ -316,14 +323,33 @@ std::vector<Scored> brute_land(const Robot& robot, const Terrain& terrain, const
       for (int i = 0; i < kLegs; ++i)
         if (s.foot[i] != kNoFoothold) ground.push_back(terrain.foothold(s.foot[i]));
       s.sm = brute_margin(ground, body);
-      s.score = params.w_km * (legs.empty() ? 0.0 : km / static_cast<double>(legs.size())) + params.w_sm * s.sm;
+      double sm_term = s.sm;
+      if (next_lift && ground.size() > 3 && ground.size() < static_cast<std::size_t>(kLegs)) {
+        int r = -1;
+        double least = std::numeric_limits<double>::infinity();
+        for (int i = 0; i < kLegs; ++i) {
+          if (!has_leg(opt.support, i)) continue;
+          const double km_i = has_leg(x.broken, i) ? -1.0
+                                                    : robot.workspace(i, body, yaw).exit_distance(terrain.foothold(x.foot[i]), -md);
+          if (km_i < least) least = km_i, r = i;
+        }
+        std::vector<Vec2> rest;
+        for (int i = 0; i < kLegs; ++i)
+          if (s.foot[i] != kNoFoothold && i != r) rest.push_back(terrain.foothold(s.foot[i]));
+        sm_term = brute_margin(rest, body);
+        s.keeps_next_lift = sm_term >= params.bm_min - 1e-9;
+      }
+      s.score = params.w_km * (legs.empty() ? 0.0 : km / static_cast<double>(legs.size())) + params.w_sm * sm_term;
       all.push_back(s);
     }
     std::size_t k = legs.size();
     while (k > 0 && ++pick[k - 1] == cand[k - 1].size()) pick[--k] = 0;
     if (k == 0) break;
   }
-  std::stable_sort(all.begin(), all.end(), [](const Scored& a, const Scored& b) { return a.score > b.score; });
+  std::stable_sort(all.begin(), all.end(), [](const Scored& a, const Scored& b) {
+    if (a.keeps_next_lift != b.keeps_next_lift) return a.keeps_next_lift;
+    return a.score > b.score;
+  });
   all.resize(std::min<std::size_t>(all.size(), static_cast<std::size_t>(std::clamp(count, 1, 8))));
   return all;
 }
@@ -360,7 +386,8 @@ TEST(FootholdPruning, LandGivesTheBruteForceResultOnRandomFields) {
                 std::vector<HexState> out;
                 const bool ok = model.land(x, opt, steps[j], count, out);
                 bool top_k = false;
-                const std::vector<Scored> want = brute_land(robot, terrain, params, x, opt, steps[j], count, &top_k);
+                const std::vector<Scored> want =
+                    brute_land(robot, terrain, params, x, opt, steps[j], count, &top_k, model.headings().size() > 1);
                 top_k_cases += top_k;
                 const std::string where = std::string(preset) + " field " + std::to_string(density) + "/" + std::to_string(seed) +
                                           " walk " + std::to_string(walk) + " s " + support_state_string(opt.support) +
@@ -372,8 +399,10 @@ TEST(FootholdPruning, LandGivesTheBruteForceResultOnRandomFields) {
                 for (std::size_t r = 0; r < want.size(); ++r) {
                   EXPECT_NEAR(out[r].margin, want[r].sm, 1e-9) << where << " rank " << r;
                   // A near tie (scores within 1e-9) may order differently under rounding.
-                  const bool tie = (r > 0 && want[r - 1].score - want[r].score < 1e-9) ||
-                                   (r + 1 < want.size() && want[r].score - want[r + 1].score < 1e-9);
+                  const bool tie = (r > 0 && want[r - 1].keeps_next_lift == want[r].keeps_next_lift &&
+                                    want[r - 1].score - want[r].score < 1e-9) ||
+                                   (r + 1 < want.size() && want[r].keeps_next_lift == want[r + 1].keeps_next_lift &&
+                                    want[r].score - want[r + 1].score < 1e-9);
                   if (!tie) {
                     EXPECT_EQ(out[r].foot, want[r].foot) << where << " rank " << r;
                   }

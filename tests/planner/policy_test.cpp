@@ -135,8 +135,16 @@ TEST(RandomPolicy, ExtendedPresetRolloutsNeverDrawAReplacementMove) {
   // Extended preset (footholds_per_action 1): the space is the 5 x 3 body moves (l along
   // the heading chosen for s) plus one re-placement move per support state with
   // MS_s >= progress_eps (§7.2: body stays, the held-up L6 lands, which is "landing
-  // better"): 15 + 5 = 20. The re-placement moves are the ones with l = 0. Rollouts draw
-  // among the 15 body moves only, uniformly (df 14).
+  // better"): 15 + 5 = 20, plus the re-placements towards the next lift (§7.2, a leg is
+  // up): one per feasible support state that swings exactly one ground leg j, i.e.
+  // without L2, without L3 and without L4 (all five swings none of the ground legs, the
+  // tripod L1 L3 L5 swings two). For each, R = L1 (the least KM along +x of the other
+  // working ground legs, the same KM_1 that bounds MS above), and at j's nominal foothold
+  // the polygon without j and R keeps both L2 (90 deg) and L5 (270 deg) or has a 180 deg
+  // gap between them, a diameter through the COG: SM' = 0 now; moving j to the front of
+  // its workspace on the 0.1 m grid raises KM_j by far more than progress_eps / w_L =
+  // 0.0143 m, so each of the three is offered: 20 + 3 = 23. Every re-placement keeps the
+  // body (l = 0): 5 + 3 = 8. Rollouts draw among the 15 body moves only, uniformly (df 14).
   const Robot robot;
   const Terrain terrain = flat_grid(robot);
   const Params params = preset_params("extended");
@@ -150,10 +158,10 @@ TEST(RandomPolicy, ExtendedPresetRolloutsNeverDrawAReplacementMove) {
   for (const SupportOption& o : opts) ASSERT_GE(o.max_step, params.progress_eps) << support_state_string(o.support);
   std::vector<HexState> space;
   model.successors(x, space);
-  ASSERT_EQ(space.size(), 20u);
+  ASSERT_EQ(space.size(), 23u);
   std::vector<std::size_t> moves, replacements;
   for (std::size_t c = 0; c < space.size(); ++c) (space[c].step == 0 ? replacements : moves).push_back(c);
-  ASSERT_EQ(replacements.size(), 5u);
+  ASSERT_EQ(replacements.size(), 8u);
   for (std::size_t c : replacements) EXPECT_TRUE(space[c].replaced);
   const int per_action = 200, n = 15 * per_action;
   const Draws d = draw(model, x, space, n, 11);
