@@ -190,8 +190,10 @@ for (const [label, viewport] of Object.entries(VIEWPORTS)) {
       }
       await click(page, '#compare-run');
       let s = await waitState(page, (s) => s.compare.length === 4 && s.compare.every((c) => c.advance !== null), null, 60000);
-      // the mini-maps draw the hole map's region and hole (not blank cards)
-      const painted = await page.evaluate(() => [...document.querySelectorAll('.compare-card canvas')].map((c) => {
+      // the mini-maps draw the hole map's region and hole (not blank cards); a card draws on
+      // the frame after its result arrives, so the pixels are read until all four show both
+      // colours or 10 s have passed (then the last reading is reported)
+      const readPainted = () => page.evaluate(() => [...document.querySelectorAll('.compare-card canvas')].map((c) => {
         const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
         let green = 0, red = 0;
         for (let k = 0; k < d.length; k += 4) {
@@ -200,6 +202,11 @@ for (const [label, viewport] of Object.entries(VIEWPORTS)) {
         }
         return { green, red };
       }));
+      let painted = await readPainted();
+      for (const until = Date.now() + 10000; Date.now() < until && !(painted.length === 4 && painted.every((p) => p.green > 0 && p.red > 0));) {
+        await page.waitForTimeout(100);
+        painted = await readPainted();
+      }
       assert.equal(painted.length, 4);
       for (const p of painted) assert.ok(p.green > 0 && p.red > 0, `region and hole drawn: ${JSON.stringify(p)}`);
       // the table is on screen, its last column (nodes) too, not clipped or squeezed away

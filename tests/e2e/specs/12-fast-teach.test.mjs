@@ -1,4 +1,4 @@
-// Fast-MCTS's teaching table, iteration by iteration (Step 1 on flat with L5 broken, where
+// Fast-MCTS's teaching table, iteration by iteration (Step 1 on flat with L3 broken, where
 // the search needs dozens of iterations): the test recomputes each decision from the
 // numbers the table shows and checks them against what the server serves.
 // The rule (docs/model.md §8.6): the node expanded gets all its new children, each rolled
@@ -38,7 +38,7 @@ async function servedTree(id) {
 const ancestors = (tree, n) => { const out = []; for (let a = n; a !== null && a !== undefined; a = tree.parent.get(a)) out.push(a); return out; };
 
 test('Fast-MCTS: each iteration\'s farthest child and master-branch decision, recomputed', async () => {
-  const app = await openApp('map=flat&method=fast-mcts-random&seed=1&broken=5');
+  const app = await openApp('map=flat&method=fast-mcts-random&seed=1&broken=3');
   try {
     const { page, errors } = app;
     let B = 0;  // the start's advance
