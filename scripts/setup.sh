@@ -10,7 +10,8 @@ RUN_PACKAGES=(cmake g++ make pkg-config libeigen3-dev nlohmann-json3-dev libcpp-
 # Debian packages that only the tests need (./test installs these as well). Add a test
 # tool's package here, one word each.
 TEST_PACKAGES=(libgtest-dev chromium
-               clang libclang-rt-14-dev)  # clang: the libFuzzer targets of tests/fuzz (scripts/fuzz)
+               clang libclang-rt-14-dev  # clang: the libFuzzer targets of tests/fuzz (scripts/fuzz)
+               iproute2)                 # ss: the server's listen backlog (tests/http/attack_test.cpp)
 # Commands the tests need, as COMMAND:PACKAGE. The package is installed only when the
 # command is missing: a Node.js from elsewhere brings its own npm, which Debian's npm
 # package would conflict with. Debian 12's nodejs (18.x) is enough (tests/e2e/package.json).

@@ -26,13 +26,15 @@ fi
 # One health request, at most 2 s.
 health() { node -e "fetch(process.argv[1],{signal:AbortSignal.timeout(2000)}).then(r=>process.exit(r.ok?0:1),()=>process.exit(1))" "$1/api/health"; }
 
-# Every test is bounded: node's runner fails a test still running after this long.
-TEST_TIMEOUT_MS=600000
+# The whole browser run is bounded: coreutils' timeout stops node after this long (and
+# kills it 10 s later if it has not gone). Every wait inside a spec has its own bound
+# (tests/e2e/lib/harness.mjs). Node 18 (Debian 12's) has no --test-timeout option.
+RUN_TIMEOUT_S=1800
 
 if [ -n "${HEXPLAN_URL:-}" ]; then
   # a server that is already running (development)
   health "$HEXPLAN_URL" || { echo "e2e: no server answers at $HEXPLAN_URL" >&2; exit 1; }
-  exec node --test --test-concurrency=1 --test-timeout="$TEST_TIMEOUT_MS" specs/*.test.mjs
+  exec timeout --kill-after=10 "$RUN_TIMEOUT_S" node --test --test-concurrency=1 specs/*.test.mjs
 fi
 
 port="$(node -e "const s=require('net').createServer();s.listen(0,'127.0.0.1',()=>{console.log(s.address().port);s.close()})")"
@@ -62,6 +64,7 @@ if [ -n "${E2E_FILTER:-}" ]; then
   mapfile -t specs < <(printf '%s\n' "${specs[@]}" | grep -E "$E2E_FILTER")
 fi
 status=0
-HEXPLAN_URL="http://127.0.0.1:$port" node --test --test-concurrency=1 --test-timeout="$TEST_TIMEOUT_MS" "${specs[@]}" || status=$?
+HEXPLAN_URL="http://127.0.0.1:$port" timeout --kill-after=10 "$RUN_TIMEOUT_S" node --test --test-concurrency=1 "${specs[@]}" || status=$?
+if [ "$status" -eq 124 ]; then echo "e2e: the browser run took longer than $RUN_TIMEOUT_S s and was stopped" >&2; fi
 if [ "$status" -ne 0 ]; then echo "e2e: server log:" >&2; tail -n 40 "$log" >&2; fi
 exit "$status"

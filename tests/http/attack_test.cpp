@@ -156,7 +156,8 @@ TEST(HttpAttack, TheListenBacklogIsWide) {
   char line[512] = {0};
   const bool got = std::fgets(line, sizeof line, p) != nullptr;
   ::pclose(p);
-  if (!got) GTEST_SKIP() << "ss (iproute2) is not available to read the backlog";
+  // ss comes with iproute2, a test package of scripts/setup.sh: without it the test fails.
+  ASSERT_TRUE(got) << "ss (iproute2) did not list the listening socket: " << cmd;
   // "LISTEN 0 128 127.0.0.1:PORT ...": state, Recv-Q, Send-Q (the backlog).
   char state[32] = {0};
   unsigned recv_q = 0, backlog = 0;
