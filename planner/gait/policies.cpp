@@ -305,13 +305,8 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
     return true;
   }
   StateLines lines;
-  init_lines(x, lines);
   HeadingKm hk;
-  HeadingKm* sway = nullptr;
-  if (headings_.size() > 1) {
-    init_heading_km(x, lines.md, lines.km, hk);
-    sway = &hk;
-  }
+  HeadingKm* const sway = init_state(x, lines, hk);
   std::array<std::int8_t, kSupportStateCount> known{};  // 0 unknown, 1 feasible, -1 not
   std::array<SupportOption, kSupportStateCount> option;
   std::array<double, 3> steps;

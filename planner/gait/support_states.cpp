@@ -13,13 +13,8 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
                                         bool loop_rule) const {
   out.clear();
   StateLines lines;
-  init_lines(x, lines);
   HeadingKm hk;
-  HeadingKm* sway = nullptr;
-  if (headings_.size() > 1) {
-    init_heading_km(x, lines.md, lines.km, hk);
-    sway = &hk;
-  }
+  HeadingKm* const sway = init_state(x, lines, hk);
   SupportOption o;
   for (LegMask s : support_state_table())
     if (evaluate_support(x, s, lines, ReverseEdge::Negated, loop_rule, o, sway)) out.push_back(o);
@@ -46,6 +41,13 @@ int TransitionModel::step_options(double max_step, std::array<double, 3>& steps)
   steps[1] = 2 * max_step / 3;
   steps[2] = max_step;
   return 3;
+}
+
+TransitionModel::HeadingKm* TransitionModel::init_state(const HexState& x, StateLines& lines, HeadingKm& hk) const {
+  init_lines(x, lines);
+  if (headings_.size() < 2) return nullptr;
+  init_heading_km(x, lines.md, lines.km, hk);
+  return &hk;
 }
 
 void TransitionModel::init_lines(const HexState& x, StateLines& lines) const {

@@ -221,6 +221,10 @@ private:
   // evaluate_support).
   enum class ReverseEdge { Negated, FromTail };
   void init_lines(const HexState& x, StateLines& lines) const;
+  // The per-state set-up of the feasibility rule for every support state at x: its lines
+  // and, with body sway, the KM along every heading in hk. Returns &hk with sway, else
+  // nullptr (what evaluate_support takes).
+  HeadingKm* init_state(const HexState& x, StateLines& lines, HeadingKm& hk) const;
   void ensure_line(StateLines& lines, int i, int j) const;
   // Whether ground foot b lies strictly to the right of the line from foot a to foot c
   // (farther than 1e-9 m; the side measured from the lower-numbered of a and c).
