@@ -100,6 +100,10 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
   };
   std::array<int, kLegs> size{};
+  // ordered[k]: how many of the kept candidates of swing leg k are in their final order
+  // (the rest of the kept ones follow, unordered, and are ordered on first read: the search
+  // below usually stops after the first one or two of a long list).
+  std::array<int, kLegs> ordered{};
   for (int k = 0; k < n_swing; ++k) {
     auto& cand = scratch_candidates_[swing[k]];
     nominal = next.body + nominal_offset_[swing[k]];
@@ -108,10 +112,16 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     size[k] = product > kExhaustiveCombinations ? std::min(n, params_.foothold_top_k) : n;
     if (size[k] == n || size[k] > 16) {
       for (Candidate& c : cand) c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
-      if (size[k] == n) std::sort(cand.begin(), cand.end(), better);
-      else std::partial_sort(cand.begin(), cand.begin() + size[k], cand.end(), better);
+      if (size[k] < n) {
+        std::partial_sort(cand.begin(), cand.begin() + size[k], cand.end(), better);
+        ordered[k] = size[k];
+      } else if (n <= 8) {
+        std::sort(cand.begin(), cand.end(), better);
+        ordered[k] = n;
+      }  // else ordered on first read
       continue;
     }
+    ordered[k] = size[k];
     // The top size[k] in order, kept by insertion; a candidate whose KM bound is below the
     // last kept KM cannot enter (it is worse by KM), so its exact KM is never needed.
     const int keep = size[k];
@@ -157,8 +167,29 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
     rel.clear();
     for (int i = 0; i < kLegs; ++i)
       if (has_leg(s, i)) rel.push_back(by_leg[i] - next.body);
-    for (int k = 0; k < n_swing; ++k)
-      for (int c = 0; c < size[k]; ++c) rel.push_back(terrain_.foothold(scratch_candidates_[swing[k]][c].id) - next.body);
+    // A leg of few kept candidates adds them all; one of many adds the corners of their
+    // bounding box instead, which contains them (a support function at least as large:
+    // still an upper bound, for a fraction of the work).
+    constexpr int kBoxAbove = 4;
+    for (int k = 0; k < n_swing; ++k) {
+      const auto& cand = scratch_candidates_[swing[k]];
+      if (size[k] <= kBoxAbove) {
+        for (int c = 0; c < size[k]; ++c) rel.push_back(terrain_.foothold(cand[c].id) - next.body);
+        continue;
+      }
+      Vec2 lo = terrain_.foothold(cand[0].id), hi = lo;
+      for (int c = 1; c < size[k]; ++c) {
+        const Vec2& p = terrain_.foothold(cand[c].id);
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      lo -= next.body;
+      hi -= next.body;
+      rel.push_back(lo);
+      rel.push_back(hi);
+      rel.emplace_back(lo.x(), hi.y());
+      rel.emplace_back(hi.x(), lo.y());
+    }
     constexpr int kDirections = 16;
     for (int u = 0; u < kDirections; ++u) {
       const double ux = kBoundDirections[u][0], uy = kBoundDirections[u][1];
@@ -188,6 +219,14 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   while (true) {
     bool distinct = true;
     double km_sum = 0;
+    for (int k = 0; k < n_swing; ++k)
+      if (pick[k] >= ordered[k]) {  // order the next stretch of leg k's kept candidates
+        auto& cand = scratch_candidates_[swing[k]];
+        nominal = next.body + nominal_offset_[swing[k]];
+        const int upto = std::min(size[k], std::max(pick[k] + 1, 2 * ordered[k] + 4));
+        std::partial_sort(cand.begin() + ordered[k], cand.begin() + upto, cand.begin() + size[k], better);
+        ordered[k] = upto;
+      }
     for (int k = 0; k < n_swing; ++k) {
       const Candidate& c = scratch_candidates_[swing[k]][pick[k]];
       for (int j = 0; j < k; ++j) distinct = distinct && scratch_candidates_[swing[j]][pick[j]].id != c.id;
