@@ -27,9 +27,13 @@ constexpr double kBoundDirections[16][2] = {
 
 bool TransitionModel::land(const HexState& x, const SupportOption& opt, double step, int count,
                            std::vector<HexState>& out, bool fault_tolerant) const {
-  const LegMask s = opt.support;
+  return land_at(x, opt.support, x.body + step * opt.dir, step, count, out, fault_tolerant);
+}
+
+bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, double step, int count,
+                              std::vector<HexState>& out, bool fault_tolerant) const {
   HexState next;
-  next.body = x.body + step * opt.dir;
+  next.body = body;
   next.support = s;
   next.step = step;
   next.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));

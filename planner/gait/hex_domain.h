@@ -13,7 +13,9 @@ public:
 
   HexDomain(const TransitionModel& model, RolloutPolicy policy) : model_(model), policy_(policy) {}
 
-  void successors(const State& x, std::vector<State>& out) const { model_.successors(x, out); }
+  // The action space as listed (some landings left to do), and its completion.
+  void successors(const State& x, std::vector<State>& out) const { model_.list_successors(x, out); }
+  void realize(const State& parent, State& s) const { model_.land_listed(parent, s); }
   bool rollout_step(const State& x, Rng& rng, State& next) const {
     return policy_ == RolloutPolicy::Expert ? model_.expert_step(x, next) : model_.random_step(x, rng, next);
   }

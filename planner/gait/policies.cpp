@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace hexplan {
 
@@ -143,6 +144,21 @@ void expert_candidates(const TransitionModel& model, const HexState& x, std::vec
 }  // namespace
 
 void TransitionModel::successors(const HexState& x, std::vector<HexState>& out) const {
+  list_successors(x, out);
+  for (HexState& y : out) land_listed(x, y);
+}
+
+void TransitionModel::land_listed(const HexState& x, HexState& y) const {
+  if (!y.unlanded) return;
+  auto& landed = scratch_listed_;  // (not scratch_states_: successors may be filling that)
+  landed.clear();
+  // list_successors listed y only when this landing cannot fail (see there).
+  if (!land_at(x, y.support, y.body, y.step, 1, landed) || landed.size() != 1 || is_null(x, landed[0]))
+    throw std::logic_error("a listed successor did not land: the listing rule of list_successors is broken");
+  y = landed[0];
+}
+
+void TransitionModel::list_successors(const HexState& x, std::vector<HexState>& out) const {
   out.clear();
   std::vector<SupportOption> options;
   feasible_supports(x, options);
@@ -150,7 +166,24 @@ void TransitionModel::successors(const HexState& x, std::vector<HexState>& out) 
   std::vector<HexState> landed;
   for (const SupportOption& opt : options) {
     const int n = step_options(opt.max_step, steps);
+    // Whether a landing with this support state surely gives exactly one successor: one
+    // combination asked for, and no two swing legs that may compete for a foothold, so the
+    // first combination is distinct (a leg without a foothold is held up).
+    bool sure = params_.footholds_per_action == 1;
+    const LegMask swing = static_cast<LegMask>(kAllLegs & ~opt.support & ~x.broken);  // the legs land() places
+    for (int i = 0; i < kLegs && sure; ++i)
+      sure = !has_leg(swing, i) || !(may_share_[i] & swing);
     for (int k = 0; k < n; ++k) {
+      const Vec2 body = x.body + steps[k] * opt.dir;  // as land() moves it
+      if (sure && (body - x.body).norm() >= params_.progress_eps) {  // moved: not null (is_null)
+        HexState y;
+        y.body = body;
+        y.step = steps[k];
+        y.support = opt.support;
+        y.unlanded = true;
+        out.push_back(y);
+        continue;
+      }
       landed.clear();
       if (!land(x, opt, steps[k], params_.footholds_per_action, landed)) continue;
       for (const HexState& y : landed)

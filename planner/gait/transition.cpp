@@ -29,6 +29,11 @@ TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, con
     sector_[i] = robot.workspace(i, Vec2::Zero(), yaw_);
     nominal_offset_[i] = robot.nominal_foothold(i, Vec2::Zero(), yaw_);
   }
+  // Workspaces that may share a foothold (1 mm beyond contains()' tolerance counts as
+  // shared): the sectors translate together with the body, so once for the run.
+  for (int i = 0; i < kLegs; ++i)
+    for (int j = 0; j < kLegs; ++j)
+      if (i != j && !sectors_disjoint(sector_[i], sector_[j], 1e-3)) may_share_[i] |= leg_bit(j);
   // The random policy's slots (support state, step, combination) for every ground mask.
   for (unsigned ground = 0; ground < 64; ++ground) {
     const auto& table = support_state_table();

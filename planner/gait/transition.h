@@ -63,6 +63,9 @@ struct HexState {
   LegMask support = 0;  // support state of the transition that reached this state (0: start)
   LegMask broken = 0;   // legs broken in this state (FaultSchedule::at(index))
   bool replaced = false;      // reached by a transition whose body moved < progress_eps
+  // A listed successor whose feet are not chosen yet (TransitionModel::list_successors):
+  // only body, step and support are set until TransitionModel::land_listed completes it.
+  bool unlanded = false;
   std::uint16_t index = 0;    // transitions from the start (saturates at 65535)
 
   LegMask contact() const {
@@ -141,6 +144,9 @@ public:
   // false (appending nothing) when the transition is impossible.
   bool land(const HexState& x, const SupportOption& s, double step, int count,
             std::vector<HexState>& out, bool fault_tolerant = true) const;
+  // land() for support state s with the body moved to `body` (= x.body + step * dir).
+  bool land_at(const HexState& x, LegMask s, const Vec2& body, double step, int count, std::vector<HexState>& out,
+               bool fault_tolerant = true) const;
   // A null action moves the body < progress_eps, moves no foot by >= progress_eps and
   // changes no contact (§6.5).
   bool is_null(const HexState& from, const HexState& to) const;
@@ -148,6 +154,13 @@ public:
   // The MCTS action space (docs/model.md §8.4; with re-placement moves, §7.2): every feasible s, l in step_options(MS_s), the chosen
   // foothold combinations, null actions removed; deterministic order.
   void successors(const HexState& x, std::vector<HexState>& out) const;
+  // The same list, in the same order, with the landings known to succeed left to do: an
+  // action whose body moves >= progress_eps (never null), with one combination asked for
+  // and no two swing legs whose workspaces can share a foothold (so some combination is
+  // distinct) is listed unlanded. land_listed(x, y) then completes y exactly as successors
+  // would have: a search that tries few of a node's actions lands only those.
+  void list_successors(const HexState& x, std::vector<HexState>& out) const;
+  void land_listed(const HexState& x, HexState& y) const;
   // One step of the free fault-tolerant gait (the expert). False when no non-null
   // feasible action exists.
   bool expert_step(const HexState& x, HexState& next) const;
@@ -258,10 +271,14 @@ private:
   std::array<AnnularSector, kLegs> sector_;  // workspaces at body = origin
   std::array<Vec2, kLegs> nominal_offset_;   // nominal footholds relative to the body
   bool feet_in_angular_order_ = false;       // see the constructor
+  // Per leg, the legs whose workspaces may share a foothold at any one body pose (the
+  // sectors move together, so this is fixed for the run; see sectors_disjoint).
+  std::array<LegMask, kLegs> may_share_{};
   std::array<std::vector<std::uint32_t>, 64> slots_by_ground_;  // random_step's draws per ground mask
   // Scratch buffers for the hot path (the model is used by one thread at a time).
   mutable std::vector<SupportOption> scratch_options_;
   mutable std::vector<HexState> scratch_states_;
+  mutable std::vector<HexState> scratch_listed_;
   mutable std::array<std::vector<Candidate>, kLegs> scratch_candidates_;
   mutable std::vector<FootholdId> scratch_ids_;
   mutable std::vector<std::uint32_t> slot_buffer_;

@@ -38,6 +38,25 @@ struct AnnularSector {
     return cross(ray_lo, q) >= -tol && cross(q, ray_hi) >= -tol;
   }
 
+  // True only when every point of the axis-aligned box [lo, hi] passes contains(p) (whose
+  // default tolerance absorbs the rounding): the box's farthest corner within r_max, its
+  // nearest point beyond r_min and every corner on the inner side of both rays (the box,
+  // the disc and each half-plane being convex). Conservative: false may be a box inside.
+  bool contains_box(const Vec2& lo, const Vec2& hi) const {
+    const Vec2 a = lo - apex, b = hi - apex;
+    const double fx = std::max(-a.x(), b.x()), fy = std::max(-a.y(), b.y());
+    if (fx * fx + fy * fy > r_max * r_max) return false;
+    if (r_min > 0) {
+      const double nx = a.x() > 0 ? a.x() : (b.x() < 0 ? -b.x() : 0.0);
+      const double ny = a.y() > 0 ? a.y() : (b.y() < 0 ? -b.y() : 0.0);
+      if (nx * nx + ny * ny < r_min * r_min) return false;
+    }
+    const Vec2 corners[4] = {a, b, Vec2(a.x(), b.y()), Vec2(b.x(), a.y())};
+    for (const Vec2& q : corners)
+      if (cross(ray_lo, q) < 0 || cross(q, ray_hi) < 0) return false;
+    return true;
+  }
+
   // How far p can move along the unit vector dir, starting now, before it leaves the
   // sector: the kinematic margin when dir is minus the body's motion direction. 0 when p
   // is not in the sector (within tol).
@@ -61,8 +80,36 @@ struct AnnularSector {
     return std::max(0.0, t);
   }
 
+  // The support function: max over the sector of u.p, for a unit vector u (m). With
+  // p = apex + r (cos t, sin t), u.p = u.apex + r cos(t - angle of u); the cosine's maximum
+  // over the sector's bearings is 1 when u lies within them, else its value at a ray; a
+  // positive maximum is taken at r_max, a negative one at r_min.
+  double support(const Vec2& u) const {
+    const Vec2 axis(std::cos(heading), std::sin(heading));
+    const double m = u.dot(axis) >= std::cos(half_angle) ? 1.0 : std::max(u.dot(ray_lo), u.dot(ray_hi));
+    return u.dot(apex) + (m >= 0 ? r_max : r_min) * m;
+  }
+
   // Axis-aligned bounds of the sector: {min, max}.
   std::array<Vec2, 2> bounds() const { return {apex + box_lo, apex + box_hi}; }
 };
+
+// True only when no point lies within `margin` (m) of both sectors: some direction u (the
+// normals of their rays, or one of 64 evenly spaced) separates them, a.support(u) + margin
+// < -b.support(-u) or the same with a and b exchanged. Conservative: false may be disjoint.
+inline bool sectors_disjoint(const AnnularSector& a, const AnnularSector& b, double margin) {
+  auto separates = [&](const Vec2& u) {
+    return a.support(u) + margin < -b.support(-u) || b.support(u) + margin < -a.support(-u);
+  };
+  for (const AnnularSector* s : {&a, &b})
+    for (const Vec2& r : {s->ray_lo, s->ray_hi})
+      if (separates(Vec2(-r.y(), r.x()))) return true;
+  constexpr int kDirections = 64;
+  for (int k = 0; k < kDirections; ++k) {
+    const double t = 2 * M_PI * k / kDirections;
+    if (separates(Vec2(std::cos(t), std::sin(t)))) return true;
+  }
+  return false;
+}
 
 }  // namespace hexplan

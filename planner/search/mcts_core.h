@@ -328,7 +328,8 @@ public:
       } else {
         auto& pend = tree.pending(n);
         const std::uint32_t j = core.rng_.below(static_cast<std::uint32_t>(pend.size()));
-        const State s = pend[j];
+        State s = pend[j];
+        core.domain_.realize(tree[n].state, s);
         pend[j] = pend.back();
         pend.pop_back();
         if (pend.empty()) {
@@ -368,7 +369,8 @@ public:
     auto& tree = core.tree_;
     const std::uint32_t x = it.path.back();
     core.domain_.successors(tree[x].state, core.scratch_);
-    for (const State& s : core.scratch_) {
+    for (State& s : core.scratch_) {
+      core.domain_.realize(tree[x].state, s);
       bool present = false;
       for (std::uint32_t c = tree[x].first_child; c != kNoNode && !present; c = tree[c].next_sibling)
         present = tree[c].state == s;

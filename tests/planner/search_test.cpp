@@ -49,6 +49,7 @@ public:
     }
   }
   bool rollout_step(const State& s, Rng& rng, State& next) const { return random_successor(*this, s, rng, next); }
+  void realize(const State&, State&) const {}  // successors are listed complete
   double advance(const State& s) const { return s.pos; }
   double step(const State& s) const { return s.depth > 0 && s.alive ? 1.0 : 0.0; }
   double margin(const State& s) const { return s.alive ? 0.1 : 0.0; }
@@ -249,6 +250,7 @@ public:
     if (s.depth == 0 && !treadmill_) out.push_back({s.pos, 1, true});
   }
   bool rollout_step(const State& s, Rng& rng, State& next) const { return random_successor(*this, s, rng, next); }
+  void realize(const State&, State&) const {}  // successors are listed complete
   double advance(const State& s) const { return s.pos; }
   double step(const State& s) const { return s.depth > 0 && !s.dead ? 1.0 : 0.0; }
   double margin(const State& s) const { return s.dead ? 0.1 : 0.1 + 0.01 * s.pos; }
