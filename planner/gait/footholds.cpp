@@ -70,8 +70,6 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
     const double inv_lo = rate_lo < 0 ? -1.0 / rate_lo : 0.0, inv_hi = rate_hi < 0 ? -1.0 / rate_hi : 0.0;
     const double half_inv_r = 0.5 / ws.r_max;
     terrain_.for_each_in(ws, [&](FootholdId id, const Vec2& p) {
-      for (int j = 0; j < n_occupied; ++j)
-        if (occupied_ids[j] == id) return;  // a support foot already stands there
       const Vec2 q = p - ws.apex;
       const double qd = q.dot(back);
       double t = -qd + ws.r_max - (q.squaredNorm() - qd * qd) * half_inv_r;
@@ -83,6 +81,18 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
       c.km = 0;
       c.km_bound = std::max(0.0, t) * (1 + 1e-12) + 1e-7;
     });
+    // Minus the footholds a support foot already stands on: those in the sector were
+    // visited (for_each_in visits exactly the points contains() admits). Rarely any: with
+    // disjoint workspaces a support foot stands in its own leg's sector only.
+    for (int j = 0; j < n_occupied; ++j) {
+      if (!ws.contains(terrain_.foothold(occupied_ids[j]))) continue;
+      for (std::size_t c = 0; c < cand.size(); ++c)
+        if (cand[c].id == occupied_ids[j]) {
+          cand[c] = cand.back();
+          cand.pop_back();
+          break;
+        }
+    }
     if (cand.empty()) {
       if (!fault_tolerant) return false;
       continue;  // environmental fault leg: held up, floats at its nominal position

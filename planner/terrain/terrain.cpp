@@ -210,6 +210,8 @@ void Terrain::build_index() {
   std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < points_.size(); ++i)  // ascending ids within each cell
     cell_items_[fill[cell_index[i]]++] = static_cast<FootholdId>(i);
+  cell_points_.resize(points_.size());
+  for (std::size_t k = 0; k < cell_items_.size(); ++k) cell_points_[k] = points_[static_cast<std::size_t>(cell_items_[k])];
 }
 
 void Terrain::query(const AnnularSector& sector, std::vector<FootholdId>& out) const {

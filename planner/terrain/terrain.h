@@ -48,12 +48,17 @@ public:
       const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_);
       for (int cx = x0; cx <= x1; ++cx) {
         const std::size_t c = row + static_cast<std::size_t>(cx);
-        // The cell test pays for itself only on cells of several points.
-        if (cell_start_[c + 1] - cell_start_[c] >= 4 && cell_outside(sector, cx, cy)) continue;
-        for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-          const FootholdId id = cell_items_[k];
-          const Vec2& p = points_[static_cast<std::size_t>(id)];
-          if (sector.contains(p)) visit(id, p);
+        const std::uint32_t first = cell_start_[c], last = cell_start_[c + 1];
+        // The cell tests pay for themselves only on cells of several points: a cell
+        // wholly outside is skipped, one wholly inside is visited without a test per point.
+        bool inside = false;
+        if (last - first >= 4) {
+          if (cell_outside(sector, cx, cy)) continue;
+          inside = sector.contains_box(cell_lo(cx, cy), cell_hi(cx, cy));
+        }
+        for (std::uint32_t k = first; k < last; ++k) {
+          const Vec2& p = cell_points_[k];
+          if (inside || sector.contains(p)) visit(cell_items_[k], p);
         }
       }
     }
@@ -86,6 +91,12 @@ private:
     if (right_of_lo(x0, y0) && right_of_lo(x1, y0) && right_of_lo(x0, y1) && right_of_lo(x1, y1)) return true;
     return left_of_hi(x0, y0) && left_of_hi(x1, y0) && left_of_hi(x0, y1) && left_of_hi(x1, y1);
   }
+  // Cell (cx, cy)'s box widened by 1e-6 m: every point filed in it lies inside, whatever
+  // the rounding in cell_of (as cell_outside assumes).
+  Vec2 cell_lo(int cx, int cy) const { return {origin_.x() + cx * cell_ - 1e-6, origin_.y() + cy * cell_ - 1e-6}; }
+  Vec2 cell_hi(int cx, int cy) const {
+    return {origin_.x() + (cx + 1) * cell_ + 1e-6, origin_.y() + (cy + 1) * cell_ + 1e-6};
+  }
   std::pair<int, int> cell_of(const Vec2& p) const {
     const int cx = std::clamp(static_cast<int>(std::floor((p.x() - origin_.x()) / cell_)), 0, nx_ - 1);
     const int cy = std::clamp(static_cast<int>(std::floor((p.y() - origin_.y()) / cell_)), 0, ny_ - 1);
@@ -101,6 +112,7 @@ private:
   int nx_ = 1, ny_ = 1;
   std::vector<std::uint32_t> cell_start_;
   std::vector<FootholdId> cell_items_;
+  std::vector<Vec2> cell_points_;  // the points of cell_items_, in the same order (no indirection)
 };
 
 }  // namespace hexplan
