@@ -2,18 +2,22 @@
 // method and seed; a CSV, a Markdown table and an SVG picture (fault sets x maps coloured
 // by the advance reached), progress on stderr. For a pair that cannot walk the table says
 // why: no statically stable stance exists (docs/model.md §7.4, with the figure), or the
-// planner fails.
+// planner fails. With --out DIR each run's plan is saved to DIR/plans/ and re-checked exactly
+// as `hexplan check` does (from the saved file, docs/model.md §12): the CSV records the
+// result per run, and any invalid plan makes the command exit 1 naming the plan.
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "io/files.h"
 #include "plan/planner.h"
 #include "plan/stance.h"
+#include "plan/validate.h"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -38,6 +42,8 @@ struct FaultRun {
   LegMask broken = 0;
   Plan plan;
   bool done = false;
+  std::string file;                   // the saved plan, relative to --out
+  std::vector<Violation> violations;  // `hexplan check` on the saved file
 };
 
 std::string csv_field(const std::string& s) {
@@ -54,6 +60,14 @@ std::string colour(double fraction) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", r, g, 60);
   return buf;
+}
+
+// The CSV's check column: "valid", or the count and the first violation as `check` prints it.
+std::string check_summary(const std::vector<Violation>& violations) {
+  if (violations.empty()) return "valid";
+  const Violation& v = violations.front();
+  return "invalid: " + std::to_string(violations.size()) + " violations, first at step " + std::to_string(v.step) +
+         (v.leg >= 0 ? ", leg L" + std::to_string(v.leg + 1) : std::string()) + ": " + v.message;
 }
 
 }  // namespace
@@ -73,7 +87,16 @@ int faults_command(const Argv& argv) {
   apply_sets(params, args.all("set"));
   const std::filesystem::path out = args.get("out", "out/faults");
   std::map<std::string, MapSpec> specs;
-  for (const std::string& m : maps) specs[m] = io::load_map(m);  // fails loudly on a bad name
+  std::map<std::string, std::string> map_by_name;  // the plan files are named by the map's name
+  for (const std::string& m : maps) {
+    specs[m] = io::load_map(m);  // fails loudly on a bad name
+    const std::string& name = specs[m].name;
+    if (name.empty() || name.find_first_of("/\\") != std::string::npos || name == "." || name == "..")
+      throw io::InputError("--maps", "map \"" + m + "\" has name \"" + name + "\", which cannot name a plan file");
+    if (map_by_name.count(name) && map_by_name[name] != m)
+      throw io::InputError("--maps", "\"" + map_by_name[name] + "\" and \"" + m + "\" are both named \"" + name + "\"");
+    map_by_name[name] = m;
+  }
   const Robot robot(io::load_robot("elspider"));
 
   std::vector<LegMask> sets;  // 6 singles, then 15 pairs
@@ -87,13 +110,14 @@ int faults_command(const Argv& argv) {
   for (LegMask f : sets)
     for (const std::string& m : maps)
       for (const std::string& method : methods)
-        for (int s = 1; s <= seeds; ++s) runs.push_back({m, method, static_cast<std::uint64_t>(s), f, {}, false});
+        for (int s = 1; s <= seeds; ++s) runs.push_back({m, method, static_cast<std::uint64_t>(s), f, {}, false, {}, {}});
 
   std::atomic<std::size_t> next{0}, finished{0};
   std::mutex progress_mutex;
+  std::exception_ptr failure;  // the first run that threw (a plan file that cannot be written)
   const auto t0 = std::chrono::steady_clock::now();
   auto worker = [&] {
-    for (std::size_t k; (k = next++) < runs.size();) {
+    for (std::size_t k; (k = next++) < runs.size();) try {
       FaultRun& r = runs[k];
       PlanRequest rq;
       rq.map = specs[r.map];
@@ -103,29 +127,41 @@ int faults_command(const Argv& argv) {
       rq.seed = r.seed;
       rq.faults = FaultSchedule::from_mask(r.broken);
       r.plan = make_plan(rq);
+      // Save the plan and check it as `hexplan check` would: parsed back from the file.
+      r.file = "plans/" + r.plan.map.name + "-" + r.method + "-" + fault_name(r.broken) + "-s" + std::to_string(r.seed) + ".json";
+      const std::string text = io::plan_to_json(r.plan).dump(1) + "\n";
+      io::write_file_atomic(out / r.file, text);
+      r.violations = check_plan(io::plan_from_json(io::parse_json(text, r.file, 64)));
       r.done = true;
       const std::size_t n = ++finished;
       std::lock_guard<std::mutex> lock(progress_mutex);
-      std::fprintf(stderr, "faults: %zu/%zu %s %s %s seed %llu: %s %.2f m (%.0f s elapsed)\n", n, runs.size(),
+      std::fprintf(stderr, "faults: %zu/%zu %s %s %s seed %llu: %s %.2f m, %s (%.0f s elapsed)\n", n, runs.size(),
                    r.map.c_str(), fault_name(r.broken).c_str(), r.method.c_str(), static_cast<unsigned long long>(r.seed),
                    status_name(r.plan.result.status), r.plan.result.advance,
+                   r.violations.empty() ? "valid" : "INVALID",
                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (!failure) failure = std::current_exception();
+      next = runs.size();  // the others stop after their current run
     }
   };
+  std::filesystem::create_directories(out / "plans");
   std::vector<std::thread> pool;
   for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
 
-  std::filesystem::create_directories(out);
   std::ostringstream csv;
-  csv << "broken,map,method,seed,preset,status,reached_goal,advance,goal_distance,steps,time_per_step_ms,reason,stance\n";
+  csv << "broken,map,method,seed,preset,status,reached_goal,advance,goal_distance,steps,time_per_step_ms,reason,stance,plan,check\n";
   for (const FaultRun& r : runs) {
     const PlanResult& res = r.plan.result;
     const double goal = (specs[r.map].goal - specs[r.map].start).norm();
     csv << fault_name(r.broken) << ',' << r.map << ',' << r.method << ',' << r.seed << ',' << params.preset << ','
         << status_name(res.status) << ',' << (res.reached_goal ? "true" : "false") << ',' << res.advance << ',' << goal
         << ',' << res.steps << ',' << res.time_per_step_ms << ',' << csv_field(res.reason) << ','
-        << csv_field(stance[r.broken].possible ? "possible" : stance[r.broken].reason) << '\n';
+        << csv_field(stance[r.broken].possible ? "possible" : stance[r.broken].reason) << ',' << csv_field(r.file) << ','
+        << csv_field(check_summary(r.violations)) << '\n';
   }
   io::write_file_atomic(out / "faults.csv", csv.str());
 
@@ -164,6 +200,15 @@ int faults_command(const Argv& argv) {
     const StanceCheck& st = stance[f];
     md << ' ' << (!st.possible ? st.reason : (all_fail && leg_count(f) == 2 ? "a stable stance exists for every swing: the planner fails" : "")) << " |\n";
   }
+  std::vector<const FaultRun*> invalid;
+  for (const FaultRun& r : runs)
+    if (!r.violations.empty()) invalid.push_back(&r);
+  if (invalid.empty()) {
+    md << "\nEvery one of the " << runs.size() << " plans (in plans/) passes `hexplan check`.\n";
+  } else {
+    md << "\n**" << invalid.size() << " of the " << runs.size() << " plans fail `hexplan check`:**\n\n";
+    for (const FaultRun* r : invalid) md << "- " << r->file << ": " << check_summary(r->violations) << "\n";
+  }
   io::write_file_atomic(out / "faults.md", md.str());
 
   // The picture: fault sets down, maps (x methods) across, coloured by advance / goal distance.
@@ -194,7 +239,14 @@ int faults_command(const Argv& argv) {
   svg << "<text x=\"" << left << "\" y=\"" << top + rows * ch + 20
       << "\">median advance / goal distance (preset " << params.preset << ")</text>\n</svg>\n";
   io::write_file_atomic(out / "faults.svg", svg.str());
-  std::fprintf(stderr, "faults: %zu runs; wrote %s/faults.csv, faults.md, faults.svg\n", runs.size(), out.string().c_str());
+  std::fprintf(stderr, "faults: %zu runs; wrote %s/faults.csv, faults.md, faults.svg and plans/\n", runs.size(),
+               out.string().c_str());
+  for (const FaultRun* r : invalid)
+    std::fprintf(stderr, "faults: INVALID PLAN %s: %s\n", (out / r->file).string().c_str(), check_summary(r->violations).c_str());
+  if (!invalid.empty()) {
+    std::fprintf(stderr, "faults: %zu of %zu plans fail `hexplan check`\n", invalid.size(), runs.size());
+    return 1;
+  }
   return 0;
 }
 

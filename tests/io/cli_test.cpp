@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <set>
+#include <sstream>
 #include <cstdio>
 #include <filesystem>
 #include <sys/wait.h>
@@ -187,5 +189,64 @@ TEST(Cli, OutputToADeviceLeavesTheDeviceInPlace) {
   // The plan went through the pipe: it parses and names the map it was planned on.
   const auto j = hexplan::io::parse_json(received);
   EXPECT_EQ(j["map"]["name"], "flat");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, FaultsSavesEveryPlanAndEachPassesCheck) {
+  // A short flat map (the goal 1 m ahead) so the 21 runs take seconds.
+  const std::filesystem::path dir = tmp("faults");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto map = hexplan::io::parse_json(hexplan::io::read_file(std::string(HEXPLAN_SOURCE_ROOT) + "/maps/flat.json"));
+  map["name"] = "flat-short";
+  map["goal"] = {{"x", 1.0}, {"y", 0.0}};
+  const std::string map_path = (dir / "flat-short.json").string();
+  hexplan::io::write_file_atomic(map_path, map.dump());
+  const std::filesystem::path out = dir / "out";
+  const Result r = run("faults --maps " + map_path + " --methods sliding-mcts --seeds 1 --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+
+  // The fault sets: each of the 6 legs alone and each of the 6*5/2 = 15 pairs, so one map,
+  // one method and one seed make 21 plans, named <map>-<method>-<legs>-s<seed>.json.
+  std::set<std::string> expected;
+  for (int i = 1; i <= 6; ++i) {
+    expected.insert("flat-short-sliding-mcts-L" + std::to_string(i) + "-s1.json");
+    for (int j = i + 1; j <= 6; ++j)
+      expected.insert("flat-short-sliding-mcts-L" + std::to_string(i) + "+L" + std::to_string(j) + "-s1.json");
+  }
+  ASSERT_EQ(expected.size(), 21u);
+  std::set<std::string> found;
+  for (const auto& e : std::filesystem::directory_iterator(out / "plans")) found.insert(e.path().filename().string());
+  EXPECT_EQ(found, expected);
+
+  // Each saved plan passes `hexplan check` on its own, and is the run its name says.
+  for (const std::string& name : expected) {
+    const std::string path = (out / "plans" / name).string();
+    const Result c = run("check " + path);
+    EXPECT_EQ(c.code, 0) << name << "\n" << c.out;
+    EXPECT_NE(c.out.find("valid: "), std::string::npos) << name;
+    const auto j = hexplan::io::parse_json(hexplan::io::read_file(path));
+    EXPECT_EQ(j["map"]["name"], "flat-short") << name;
+    EXPECT_EQ(j["method"], "sliding-mcts") << name;
+    std::string legs;
+    for (const auto& l : j["broken_legs"]) legs += (legs.empty() ? "L" : "+L") + std::to_string(l.get<int>());
+    EXPECT_EQ("flat-short-sliding-mcts-" + legs + "-s1.json", name);
+  }
+
+  // The CSV names each run's plan file and records its check; the table says all passed.
+  const std::string csv = hexplan::io::read_file((out / "faults.csv").string());
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_NE(line.find(",plan,check"), std::string::npos) << line;
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    EXPECT_NE(line.find(",\"plans/flat-short-sliding-mcts-"), std::string::npos) << line;
+    EXPECT_EQ(line.substr(line.size() - 8), ",\"valid\"") << line;
+  }
+  EXPECT_EQ(rows, 21);
+  const std::string md = hexplan::io::read_file((out / "faults.md").string());
+  EXPECT_NE(md.find("Every one of the 21 plans (in plans/) passes `hexplan check`."), std::string::npos) << md;
   std::filesystem::remove_all(dir);
 }
