@@ -1,6 +1,6 @@
 // The playback panel: play/pause, step, scrub and speed of the plan, the step label, and
 // the gait chart's cursor, hover text and clicks.
-import { $, fmt } from './ui.js';
+import { $, fmt, setDisabled } from './ui.js';
 import { poseAt } from './playback.js';
 
 export function installPlaybackPanel(ctx) {
@@ -28,16 +28,50 @@ export function installPlaybackPanel(ctx) {
     gait.setCursor(n ? k : -1);
     // replan from here: an ended run's plan, at a whole step before its end
     const ended = !!(ctx.run.plan && ctx.run.run && !ctx.run.active && !ctx.run.busy);
-    $('#replan').disabled = !ended || n === 0;
-    $('#replan-leg').disabled = !ended || n === 0;
+    const legs = ended && n > 0 ? breakableLegs(ctx.run.plan, Math.round(player.t)) : null;
+    setLegMenu(legs);
+    setDisabled($('#replan'), !ended || n === 0 || legs.length === 0);
+    setDisabled($('#replan-leg'), !ended || n === 0 || legs.length === 0);
+  }
+
+  // The legs the replan menu offers at step k: those still working there (a leg broken at
+  // the start or by a fault at a step <= k is broken in state k, docs/model.md §7.3, and
+  // the server refuses to break it again). None when breaking one more would leave fewer
+  // than three usable legs (the server refuses that too): the menu then says so.
+  function breakableLegs(plan, k) {
+    const broken = new Set(plan.broken_legs || []);
+    for (const f of plan.faults || []) if (f.step <= k) broken.add(f.leg);
+    const working = [1, 2, 3, 4, 5, 6].filter((l) => !broken.has(l));
+    return working.length > 3 ? working : [];
+  }
+
+  // Rebuilds the menu's options only when the set changes (update runs on every frame); the
+  // selected leg stays selected while it is offered, else the first offered one is.
+  function setLegMenu(legs) {
+    const sel = $('#replan-leg');
+    const key = legs === null ? 'all' : legs.join(',');
+    if (sel.dataset.legs === key) return;
+    sel.dataset.legs = key;
+    const keep = Number(sel.value) || 3;
+    const offered = legs === null ? [1, 2, 3, 4, 5, 6] : legs;
+    sel.replaceChildren(...offered.map((l) => new Option(`L${l}`, String(l))));
+    if (offered.length === 0) {
+      sel.append(new Option('no leg left to break', ''));
+      sel.title = 'No leg can break here: breaking one more would leave fewer than three working legs, and a hexapod needs three to stand';
+    } else {
+      sel.title = legs === null ? 'The leg that breaks at the current step' : 'The leg that breaks at the current step (only the legs still working here)';
+    }
+    sel.value = String(offered.includes(keep) ? keep : offered.length ? offered[0] : '');
   }
 
   async function replan() {
     app.followLive = false;
     player.pause();
     const k = Math.round(player.t);
+    const leg = Number($('#replan-leg').value);
+    if (!(leg >= 1 && leg <= 6)) return;  // no leg offered (the button is disabled then)
     player.seek(k);
-    await ctx.runs.replanFrom(k, Number($('#replan-leg').value));
+    await ctx.runs.replanFrom(k, leg);
   }
 
   function step(d) {

@@ -254,26 +254,54 @@ test('a link to a continued run the server no longer has says so', async () => {
   }
 });
 
-test('a refused replan (the leg is already broken there) shows the old run again', async () => {
-  const app = await openApp('map=flat&method=free-gait&seed=1', { allowErrors: [/400/] });
+// The legs the replan menu offers (their values), and what it shows.
+const offered = (page) => page.evaluate(() => [...document.querySelectorAll('#replan-leg option')].map((o) => o.value).filter(Boolean).map(Number));
+const menuText = (page) => page.evaluate(() => document.querySelector('#replan-leg').textContent);
+
+test('the replan menu offers only the legs still working at the step, and says when none is left to break', async () => {
+  const app = await openApp('map=flat&method=free-gait&seed=1&broken=1');
   try {
-    const { page } = app;
+    const { page, errors } = app;
     await page.getByTestId('run-button').click();
     const s0 = await waitState(page, (s) => s.status === 'finished' && s.run && s.run.result && s.playback.steps > 0, null, 60000);
     const first = await planOf(s0);
-    const k = standingStep(first, 3);
+    assert.deepEqual(first.broken_legs, [1]);
+    // L1 is broken from the start: every step offers the other five
+    const k = standingStep(first, 4);
+    assert.ok(k > 0, 'L4 stands at a step >= 3 before the end');
     await goToStep(page, k);
-    const s1 = await breakAndReplan(page, 3, s0.run.id);
-    const continued = await planOf(s1);
-    // L3 again, one step later: broken since k, so the server refuses naming faults
-    await goToStep(page, k + 1);
-    await page.selectOption('#replan-leg', '3');
-    await page.getByTestId('replan').click();
-    await waitState(page, () => /L3 is already broken/.test(document.querySelector('#toast').textContent), null, 20000);
-    const s2 = await waitState(page, (s, id) => s.run && s.run.id === id && s.status === 'finished' && s.playback.steps > 0, s1.run.id, 20000);
-    assert.equal(s2.playback.step, k + 1);
-    assert.equal(s2.committedSteps, continued.states.length - 1);
-    assert.equal(hashOf(s2).get('continue'), `${s0.run.id}@${k}`, 'the address is the continued run\'s still');
+    assert.deepEqual(await offered(page), [2, 3, 4, 5, 6]);
+    const sA = await breakAndReplan(page, 4, s0.run.id);
+    const planA = await planOf(sA);
+    checkContinued(first, planA, k, 4, sA);
+    // at step k L4 is broken (it breaks in state k, docs/model.md §7.3) even while it still
+    // carries load: L1 and L4 are out, L2, L3, L5, L6 are offered; one step earlier L4 worked
+    assert.deepEqual(await offered(page), [2, 3, 5, 6]);
+    assert.equal(await page.getByTestId('replan').isDisabled(), false);
+    await goToStep(page, k - 1);
+    assert.deepEqual(await offered(page), [2, 3, 4, 5, 6]);
+    // the server refuses the leg the menu leaves out: L4 again, one step after k
+    const again = await api('POST', '/api/runs', { continue: { run: sA.run.id, step: k + 1 }, faults: [{ leg: 4, step: k + 1 }] });
+    assert.equal(again.status, 400, JSON.stringify(again.body));
+    assert.match(JSON.stringify(again.body), /L4 is already broken/);
+
+    // a third leg, L2, where it stands at or after k: then three legs are out, and breaking a
+    // fourth would leave two, fewer than the three a hexapod stands on: none is offered
+    await goToStep(page, k);
+    const j = standingStep(planA, 2, k);
+    assert.ok(j >= k, `L2 stands at a step >= ${k} of the continued plan`);
+    await goToStep(page, j);
+    const sB = await breakAndReplan(page, 2, sA.run.id);
+    assert.equal(sB.playback.step, j);
+    assert.deepEqual(await offered(page), []);
+    assert.match(await menuText(page), /no leg left to break/);
+    assert.equal(await page.getByTestId('replan').isDisabled(), true, 'nothing to replan with');
+    assert.equal(await page.locator('#replan-leg').isDisabled(), true);
+    // back to the step before L2 broke: L2 works there again (L4 too if that is before k)
+    await goToStep(page, j - 1);
+    assert.deepEqual(await offered(page), j - 1 >= k ? [2, 3, 5, 6] : [2, 3, 4, 5, 6]);
+    assert.equal(await page.getByTestId('replan').isDisabled(), false);
+    assert.deepEqual(errors, []);
   } finally {
     await app.close();
   }
