@@ -78,9 +78,12 @@ void TransitionModel::choose_heading(const HexState& x, LegMask s, const double*
       if (std::abs(headings_[h] - phi) < std::abs(headings_[nearest] - phi) - 1e-12) nearest = static_cast<int>(h);
     if (nearest != 0) cand[n_cand++] = nearest;
   }
-  double best = -std::numeric_limits<double>::infinity();
-  for (int c = 0; c < n_cand; ++c) {
-    const std::size_t h = static_cast<std::size_t>(cand[c]);
+  // MS_s along heading h (KM of every support foot along it, AA in the polygon of s) and
+  // the rule's score J(h) with the end margin it uses.
+  struct Scored {
+    double ms, end_sm, j;
+  };
+  const auto score = [&](std::size_t h) {
     const Vec2& u = hk.dir[h];
     double ms = std::numeric_limits<double>::infinity();
     for (int i = 0; i < kLegs; ++i)
@@ -98,15 +101,50 @@ void TransitionModel::choose_heading(const HexState& x, LegMask s, const double*
     } else {
       for (int k = 0; k < n_edges; ++k) end_sm = std::min(end_sm, d[k] + ms * cross(e[k], u));
     }
-    const double j = params_.w_step * ms * std::cos(headings_[h]) + params_.w_margin * end_sm;
-    if (j > best + 1e-12) {
-      best = j;
-      out.dir = u;
-      out.heading = headings_[h];
-      out.max_step = ms;
-      out.next_margin = end_sm;
+    return Scored{ms, end_sm, params_.w_step * ms * std::cos(headings_[h]) + params_.w_margin * end_sm};
+  };
+  const auto take = [&](std::size_t h, const Scored& sc) {
+    out.dir = hk.dir[h];
+    out.heading = headings_[h];
+    out.max_step = sc.ms;
+    out.next_margin = sc.end_sm;
+  };
+  double best = -std::numeric_limits<double>::infinity();
+  for (int c = 0; c < n_cand; ++c) {
+    const std::size_t h = static_cast<std::size_t>(cand[c]);
+    const Scored sc = score(h);
+    if (sc.j > best + 1e-12) {
+      best = sc.j;
+      take(h, sc);
     }
   }
+  // While a leg is broken (§7.1, "a heading where the swing legs land"): when at the end of
+  // the full step along the chosen heading some working swing leg of s would find no free
+  // foothold (it would be held up, an environmental fault leg next to a broken one), take
+  // instead the heading of the whole set with the largest J at whose full step every working
+  // swing leg finds one; none: keep the choice.
+  if (!x.broken || swing_legs_land(x, s, x.body + out.max_step * out.dir)) return;
+  best = -std::numeric_limits<double>::infinity();
+  for (std::size_t h = 0; h < headings_.size(); ++h) {
+    const Scored sc = score(h);
+    if (sc.j > best + 1e-12 && swing_legs_land(x, s, x.body + sc.ms * hk.dir[h])) {
+      best = sc.j;
+      take(h, sc);
+    }
+  }
+}
+
+bool TransitionModel::swing_legs_land(const HexState& x, LegMask s, const Vec2& body) const {
+  for (int i = 0; i < kLegs; ++i) {
+    if (has_leg(s, i) || has_leg(x.broken, i)) continue;  // a support leg, or one that never lands again
+    const bool found = terrain_.any_in(workspace(i, body), [&](FootholdId id, const Vec2&) {
+      for (int j = 0; j < kLegs; ++j)
+        if (has_leg(s, j) && x.foot[j] == id) return false;  // a support foot stands there
+      return true;
+    });
+    if (!found) return false;
+  }
+  return true;
 }
 
 }  // namespace hexplan

@@ -18,6 +18,8 @@ public:
     return policy_ == RolloutPolicy::Expert ? model_.expert_step(x, next) : model_.random_step(x, rng, next);
   }
   double advance(const State& x) const { return x.advance; }
+  // Sliding-MCTS scores a rollout that ends here as making no progress (docs/model.md §8.7).
+  bool crippled(const State& x) const { return model_.crippled(x); }
   double step(const State& x) const { return x.step; }
   double margin(const State& x) const { return x.margin; }
   bool at_goal(const State& x) const { return model_.at_goal(x); }

@@ -1,6 +1,7 @@
 // Feasible support states and their step lengths (docs/model.md §6.1-§6.2, eq. 4), the
 // broken-leg rule (§7.3), the MCTS step options (§8.4) and why none is feasible (§6.6).
 #include "gait/transition.h"
+#include "plan/stance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +31,20 @@ void TransitionModel::apply_fault_rule(const HexState& x, std::vector<SupportOpt
   for (const SupportOption& o : out)
     if (lift_all ? !(o.support & down) : (o.support & down) == down) out[n++] = o;
   out.resize(n);
+}
+
+bool TransitionModel::crippled(const HexState& x) const {
+  if (!x.broken || headings_.size() < 2) return false;
+  LegMask out = x.broken;
+  for (int i = 0; i < kLegs; ++i)
+    if (x.foot[i] == kNoFoothold) out |= leg_bit(i);
+  std::int8_t& w = walkable_[out];
+  if (w < 0) {
+    const LegMask working = static_cast<LegMask>(kAllLegs & ~out);
+    // Fewer than four working legs: any swing leaves fewer than three on the ground.
+    w = leg_count(working) >= 4 && check_stance(robot_, working, params_.bm_min).possible ? 1 : 0;
+  }
+  return w == 0;
 }
 
 int TransitionModel::step_options(double max_step, std::array<double, 3>& steps) {

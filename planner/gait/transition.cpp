@@ -10,6 +10,7 @@ namespace hexplan {
 TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params,
                                  const FaultSchedule& faults)
     : robot_(robot), terrain_(terrain), params_(params), broken_(faults.at(0)), faults_(faults) {
+  walkable_.fill(-1);
   // The heading set of body sway: 0 first, then +-k step up to sway_max_deg (ties in the
   // heading rule keep the earlier one, so straight to the goal wins a tie).
   headings_.push_back(0.0);

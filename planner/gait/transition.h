@@ -168,6 +168,13 @@ public:
   // Why no support state is feasible at x (for the stuck reason at the start).
   std::string infeasibility_reason(const HexState& x) const;
 
+  // Whether x is a crippled state (docs/model.md §8.7, extended model only): with body sway
+  // and a leg broken, the legs out at x (the broken ones and the working legs held up for
+  // want of a foothold) leave working legs among which some leg can never swing in a
+  // statically stable stance (§7.4, check_stance): the walk cannot go on unless a held-up
+  // leg lands again. Always false without sway (the paper preset) or with no leg broken.
+  bool crippled(const HexState& x) const;
+
   // The foothold score of docs/model.md §6.3 for the legs `swing` at state x: ω_L · their
   // mean KM along MD (0 for a leg that is up) + ω_M · SM(x).
   double foothold_score(const HexState& x, LegMask swing) const;
@@ -241,6 +248,9 @@ private:
   // max_step of `out` (its max_step holds MS_s along MD on entry).
   void choose_heading(const HexState& x, LegMask s, const double* d, const Vec2* e, int n_edges,
                       HeadingKm& hk, SupportOption& out) const;
+  // Whether every working leg that swings with support state s (not in s, not broken at x)
+  // has a free foothold in its workspace with the body at `body` (§7.1).
+  bool swing_legs_land(const HexState& x, LegMask s, const Vec2& body) const;
   // The broken-leg rule (§7.3): the broken legs still on the ground are lifted together at
   // the first transition that can lift them all; until then they are support legs.
   void apply_fault_rule(const HexState& x, std::vector<SupportOption>& out) const;
@@ -266,6 +276,9 @@ private:
   mutable std::vector<FootholdId> scratch_ids_;
   mutable std::vector<std::uint32_t> slot_buffer_;
   mutable std::vector<Vec2> scratch_points_;
+  // crippled(): per mask of legs out, 1 when the working legs can walk, 0 when not, -1 not
+  // yet known (check_stance runs once per mask, on first use).
+  mutable std::array<std::int8_t, 64> walkable_{};
 };
 
 }  // namespace hexplan

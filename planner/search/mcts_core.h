@@ -412,7 +412,9 @@ public:
 // terminal one), scored (eq. 8, docs/model.md §8)
 //   J = w_sim J_SimStepL + w_stepexp J_StepExp + w_marginexp J_marginExp + w_dis J_disToPar
 //   J_SimStepL  = (rollout end advance - advance of c) / N_SimStepNum (or / the steps
-//                 taken when the rollout reached the goal in fewer)
+//                 taken when the rollout reached the goal in fewer); 0 when the rollout
+//                 ended in a crippled state (D::crippled: the extended model with a leg
+//                 broken, docs/model.md §8.7; never in the paper preset)
 //   J_StepExp   = mean step length over the path root..c (the root counts with step 0)
 //   J_marginExp = mean stability margin over the path root..c
 //   J_disToPar  = the step length of c's own transition
@@ -428,14 +430,15 @@ public:
     const auto& s = tree[c].state;
     double reach = dom.advance(s);
     int steps_taken = 0;
-    bool goal = false;
+    bool goal = false, crippled = false;
     if (!tree[c].has(kTerminal)) {
       const auto r = core.rollout(s, tree[c].stall, prm.n_sim_steps, std::numeric_limits<double>::infinity(), nullptr, c);
       reach = r.end_advance;
       steps_taken = r.steps;
       goal = r.goal;
+      crippled = r.crippled;
     }
-    const double sim_advance = reach - dom.advance(s);
+    const double sim_advance = crippled ? 0.0 : reach - dom.advance(s);
     const double j_sim = sim_advance / (goal && steps_taken > 0 ? steps_taken : prm.n_sim_steps);
     double sum_step = 0, sum_margin = 0;
     int count = 0;

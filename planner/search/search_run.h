@@ -16,6 +16,8 @@
 //   bool at_goal(const State&) const;
 //   Vec2 position(const State&) const;   // for drawing (events)
 //   int action_code(const State&) const; // e.g. the support state (events)
+// and optionally
+//   bool crippled(const State&) const;   // the walk cannot go on from here (false if absent)
 #include "core/params.h"
 #include "core/random.h"
 #include "search/stop.h"
@@ -26,6 +28,16 @@
 #include <vector>
 
 namespace hexplan {
+
+// D::crippled(s) when the domain has it, else false (the test domains have none).
+template <class D, class S>
+auto domain_crippled(const D& d, const S& s, int) -> decltype(d.crippled(s)) {
+  return d.crippled(s);
+}
+template <class D, class S>
+bool domain_crippled(const D&, const S&, long) {
+  return false;
+}
 
 template <class D>
 class SearchRun {
@@ -95,6 +107,7 @@ protected:
     int steps = 0;
     bool goal = false;
     bool horizon = false;    // reached stop_advance
+    bool crippled = false;   // it ended in a crippled state (D::crippled)
   };
 
   // Rolls out from `from` with the domain's policy until the goal, `stop_advance`, the
@@ -118,6 +131,7 @@ protected:
       if (sink_) points.push_back(domain_.position(cur));
     }
     r.end_advance = domain_.advance(cur);
+    r.crippled = domain_crippled(domain_, cur, 0);
     if (sink_) {
       SearchEvent e;
       e.kind = EventKind::Rollout;

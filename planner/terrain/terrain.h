@@ -41,6 +41,24 @@ public:
   // sort, no buffer): for callers whose result does not depend on the order.
   template <class Visit>
   void for_each_in(const AnnularSector& sector, Visit&& visit) const {
+    visit_until(sector, [&](FootholdId id, const Vec2& p) {
+      visit(id, p);
+      return false;
+    });
+  }
+  // Whether some foothold inside the sector passes accept(id, point); stops at the first.
+  template <class Accept>
+  bool any_in(const AnnularSector& sector, Accept&& accept) const {
+    return visit_until(sector, accept);
+  }
+  // The foothold nearest p within tol (m), or kNoFoothold.
+  FootholdId find(const Vec2& p, double tol) const;
+
+private:
+  // Passes each foothold inside the sector to stop(id, point), in cell order, until it
+  // returns true; returns whether it did.
+  template <class Stop>
+  bool visit_until(const AnnularSector& sector, Stop&& stop) const {
     const auto [mn, mx] = sector.bounds();
     const auto [x0, y0] = cell_of(mn);
     const auto [x1, y1] = cell_of(mx);
@@ -53,15 +71,12 @@ public:
         for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
           const FootholdId id = cell_items_[k];
           const Vec2& p = points_[static_cast<std::size_t>(id)];
-          if (sector.contains(p)) visit(id, p);
+          if (sector.contains(p) && stop(id, p)) return true;
         }
       }
     }
+    return false;
   }
-  // The foothold nearest p within tol (m), or kNoFoothold.
-  FootholdId find(const Vec2& p, double tol) const;
-
-private:
   void build_index();
   // True only when no point of cell (cx, cy) can pass sector.contains (default tolerance):
   // the cell, widened by 1e-6 m against rounding in cell_of, lies beyond the outer circle,

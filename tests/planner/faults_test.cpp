@@ -22,20 +22,25 @@ Params extended_without_standing() {
   return p;
 }
 
+// Footholds on a 0.1 m grid over the rectangle lo-hi; start at the origin.
+MapSpec grid_map(const char* name, const Vec2& goal, const Vec2& lo, const Vec2& hi, double ymax) {
+  MapSpec m;
+  m.name = name;
+  m.bounds = {lo.x(), hi.x(), lo.y(), ymax};
+  m.start = Vec2::Zero();
+  m.goal = goal;
+  m.resolution = 0.1;
+  Shape r;
+  r.min = lo;
+  r.max = hi;
+  m.regions.push_back(r);
+  return m;
+}
+
 // Flat ground (0.1 m grid) whose goal lies at 30 degrees: MD is parallel to the line
 // through the nominal feet of L1 (+30 deg) and L4 (-150 deg), which passes through the COG.
 MapSpec thirty_degree_map() {
-  MapSpec m;
-  m.name = "thirty";
-  m.bounds = {-3, 10, -3, 8};
-  m.start = Vec2::Zero();
-  m.goal = Vec2(6 * std::cos(M_PI / 6), 6 * std::sin(M_PI / 6));
-  m.resolution = 0.1;
-  Shape r;
-  r.min = Vec2(-3, -3);
-  r.max = Vec2(10, 8);
-  m.regions.push_back(r);
-  return m;
+  return grid_map("thirty", Vec2(6 * std::cos(M_PI / 6), 6 * std::sin(M_PI / 6)), Vec2(-3, -3), Vec2(10, 8), 8);
 }
 
 PlanRequest request(const MapSpec& map, const Params& params, const FaultSchedule& faults,
@@ -503,5 +508,69 @@ TEST(FreeGait, WithNoLegBrokenTheFreeGaitIsTheOneStepExpert) {
     ASSERT_TRUE(run.model().expert_step(states[i], a));
     ASSERT_TRUE(run.model().free_gait_step(states[i], b));
     EXPECT_TRUE(a == b && a == states[i + 1]) << i;
+  }
+}
+
+// Footholds only at y <= 0.4 (a 0.1 m grid; the start pad besides): L2's workspace reaches
+// no lower than 0.58 + 0.2 sin 45 = 0.721 m left of the body centre (its inner corners,
+// docs/model.md §7.4), so once lifted L2 can land only with the body at y <= 0.4 - 0.721 =
+// -0.321 m.
+MapSpec cliff_map() { return grid_map("cliff", Vec2(4, 0), Vec2(-2, -2.5), Vec2(10.5, 0.4), 2.5); }
+
+TEST(Sway, WithALegBrokenTheHeadingLetsTheSwingLegsLand) {
+  // L3 broken: with L2 held up as well, the legs out are the neighbours L2 and L3, and L1
+  // can then never swing (it needs L4 L5 L6, three neighbours, §7.4), so the walk needs L2
+  // to land each time it swings, which needs the body swayed to y <= -0.321 m. Straight
+  // full steps (heading 0) keep y = 0 and leave L2 without a foothold; the heading rule
+  // (§7.1) takes a heading whose full step lets every working swing leg land. The free gait
+  // draws no random numbers: it reaches the goal, and wherever L2 stands after its first
+  // lift the body is at y <= -0.321 m.
+  const Plan plan = make_plan(request(cliff_map(), preset_params("extended"), FaultSchedule::from_mask(L(3))));
+  EXPECT_TRUE(plan.result.reached_goal) << plan.result.reason;
+  // Each swing of L2 that lands on the grid (every foothold above y = 0.4 is a start-pad
+  // point) ends with the body at y <= -0.321 m.
+  int grid_landings = 0;
+  for (std::size_t i = 1; i < plan.states.size(); ++i) {
+    const StateRecord& st = plan.states[i];
+    if (!st.support || has_leg(*st.support, 1) || !has_leg(st.contact, 1) || st.feet[1].y() > 0.4 + 1e-9) continue;
+    ++grid_landings;
+    EXPECT_LE(st.body.y(), -0.321 + 1e-9) << "state " << i;
+  }
+  EXPECT_GT(grid_landings, 0);
+  EXPECT_EQ(violations_text(check_plan(plan)), "");
+}
+
+TEST(Crippled, ABrokenLegAndAHeldUpNeighbourLeaveALegThatCanNeverSwing) {
+  // §7.4: three neighbouring legs never hold the COG, so with two legs out only the
+  // opposite pairs (L1+L4, L2+L5, L3+L6) leave every remaining leg a swing; with three out
+  // any swing leaves two feet down. The state: the start stance with some feet lifted.
+  const Robot robot(io::load_robot("elspider"));
+  const MapSpec map = cliff_map();
+  std::vector<Vec2> pad;
+  for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, map.start, map.start_yaw));
+  const Terrain terrain(map, pad);
+  struct Case {
+    const char* what;
+    LegMask broken, held;
+    bool crippled;
+  } cases[] = {
+      {"L3 broken, L2 held up: L1 needs L4 L5 L6", L(3), L(2), true},
+      {"L3 broken, L4 held up: L3's neighbour", L(3), L(4), true},
+      {"L5 broken, L2 held up: the opposite pair", L(5), L(2), false},
+      {"L3 broken alone", L(3), 0, false},
+      {"L3 broken, L1 and L6 held up: three out", L(3), static_cast<LegMask>(L(1) | L(6)), true},
+      {"no leg broken, L2 and L3 held up", 0, static_cast<LegMask>(L(2) | L(3)), false},
+  };
+  for (const char* preset : {"extended", "paper"}) {
+    const TransitionModel model(robot, terrain, preset_params(preset), 0);
+    for (const Case& c : cases) {
+      SCOPED_TRACE(std::string(preset) + ": " + c.what);
+      HexState x = model.start_state();
+      x.broken = c.broken;
+      for (int i = 0; i < kLegs; ++i)
+        if (has_leg(static_cast<LegMask>(c.broken | c.held), i)) x.foot[i] = kNoFoothold;
+      // The paper preset's search never uses it: false there.
+      EXPECT_EQ(model.crippled(x), std::string(preset) == "extended" && c.crippled);
+    }
   }
 }
