@@ -13,9 +13,9 @@ add_library(hexplan_planner STATIC
   gait/footholds.cpp
   gait/policies.cpp
   gait/periodic_gait.cpp
+  gait/stance.cpp
   plan/planner.cpp
   plan/validate.cpp
-  plan/stance.cpp
   search/stop.cpp
   plan/gait_chart.cpp
 )

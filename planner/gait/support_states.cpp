@@ -1,7 +1,7 @@
 // Feasible support states and their step lengths (docs/model.md §6.1-§6.2, eq. 4), the
 // broken-leg rule (§7.3), the MCTS step options (§8.4) and why none is feasible (§6.6).
 #include "gait/transition.h"
-#include "plan/stance.h"
+#include "gait/stance.h"
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,7 @@
 #include "cli/commands.h"
 #include "io/files.h"
 #include "plan/planner.h"
-#include "plan/stance.h"
+#include "gait/stance.h"
 #include "plan/validate.h"
 
 #include <algorithm>

@@ -3,7 +3,7 @@
 // that breaks mid-walk; the presets; the validator's verdicts on each.
 #include "io/files.h"
 #include "plan/planner.h"
-#include "plan/stance.h"
+#include "gait/stance.h"
 #include "plan/validate.h"
 
 #include <gtest/gtest.h>

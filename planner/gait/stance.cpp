@@ -1,4 +1,4 @@
-#include "plan/stance.h"
+#include "gait/stance.h"
 
 #include "gait/support_state.h"
 
