@@ -223,14 +223,7 @@ public:
       e.value = values.back();
       sink_->on_event(std::move(e));
     }
-    SearchEvent e;
-    e.kind = EventKind::BackedUp;
-    e.node = from;
-    e.value = score;
-    e.nodes = order;
-    e.values = std::move(values);
-    e.terms = std::move(terms);
-    sink_->on_event(std::move(e));
+    emit(EventKind::BackedUp, from, order, std::move(values), score, std::move(terms));
   }
 
 private:

@@ -242,7 +242,7 @@ protected:
     sink_->on_event(std::move(e));
   }
   void emit(EventKind kind, std::uint32_t node, std::vector<std::uint32_t> nodes = {},
-            std::vector<double> values = {}, double value = 0) {
+            std::vector<double> values = {}, double value = 0, std::vector<double> terms = {}) {
     if (!sink_) return;
     SearchEvent e;
     e.kind = kind;
@@ -250,6 +250,7 @@ protected:
     e.value = value;
     e.nodes = std::move(nodes);
     e.values = std::move(values);
+    e.terms = std::move(terms);
     sink_->on_event(std::move(e));
   }
 
