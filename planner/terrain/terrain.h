@@ -71,8 +71,9 @@ private:
         // wholly outside is skipped, one wholly inside is visited without a test per point.
         bool inside = false;
         if (last - first >= 4) {
-          if (cell_outside(sector, cx, cy)) continue;
-          inside = sector.contains_box(cell_lo(cx, cy), cell_hi(cx, cy));
+          const Vec2 box_lo = cell_lo(cx, cy), box_hi = cell_hi(cx, cy);
+          if (cell_outside(sector, box_lo, box_hi)) continue;
+          inside = sector.contains_box(box_lo, box_hi);
         }
         for (std::uint32_t k = first; k < last; ++k) {
           const Vec2& p = cell_points_[k];
@@ -83,16 +84,14 @@ private:
     return false;
   }
   void build_index();
-  // True only when no point of cell (cx, cy) can pass sector.contains (default tolerance):
-  // the cell, widened by 1e-6 m against rounding in cell_of, lies beyond the outer circle,
-  // inside the inner one, or wholly outside one of the bounding rays. A cheap skip that
-  // never drops a point contains() would keep.
-  bool cell_outside(const AnnularSector& sector, int cx, int cy) const {
-    constexpr double kWiden = 1e-6, kTol = 1e-9;  // m
-    const double x0 = origin_.x() + cx * cell_ - kWiden - sector.apex.x();
-    const double x1 = origin_.x() + (cx + 1) * cell_ + kWiden - sector.apex.x();
-    const double y0 = origin_.y() + cy * cell_ - kWiden - sector.apex.y();
-    const double y1 = origin_.y() + (cy + 1) * cell_ + kWiden - sector.apex.y();
+  // True only when no point of a cell can pass sector.contains (default tolerance): its box
+  // [box_lo, box_hi] (cell_lo, cell_hi: widened against rounding in cell_of) lies beyond
+  // the outer circle, inside the inner one, or wholly outside one of the bounding rays. A
+  // cheap skip that never drops a point contains() would keep.
+  static bool cell_outside(const AnnularSector& sector, const Vec2& box_lo, const Vec2& box_hi) {
+    constexpr double kWiden = kCellWiden, kTol = 1e-9;  // m
+    const double x0 = box_lo.x() - sector.apex.x(), x1 = box_hi.x() - sector.apex.x();
+    const double y0 = box_lo.y() - sector.apex.y(), y1 = box_hi.y() - sector.apex.y();
     const double nx = x0 > 0 ? x0 : (x1 < 0 ? -x1 : 0.0), ny = y0 > 0 ? y0 : (y1 < 0 ? -y1 : 0.0);
     const double out = sector.r_max + kTol + kWiden;
     if (nx * nx + ny * ny > out * out) return true;  // beyond the outer circle
@@ -108,9 +107,12 @@ private:
   }
   // Cell (cx, cy)'s box widened by 1e-6 m: every point filed in it lies inside, whatever
   // the rounding in cell_of (as cell_outside assumes).
-  Vec2 cell_lo(int cx, int cy) const { return {origin_.x() + cx * cell_ - 1e-6, origin_.y() + cy * cell_ - 1e-6}; }
+  static constexpr double kCellWiden = 1e-6;  // m
+  Vec2 cell_lo(int cx, int cy) const {
+    return {origin_.x() + cx * cell_ - kCellWiden, origin_.y() + cy * cell_ - kCellWiden};
+  }
   Vec2 cell_hi(int cx, int cy) const {
-    return {origin_.x() + (cx + 1) * cell_ + 1e-6, origin_.y() + (cy + 1) * cell_ + 1e-6};
+    return {origin_.x() + (cx + 1) * cell_ + kCellWiden, origin_.y() + (cy + 1) * cell_ + kCellWiden};
   }
   std::pair<int, int> cell_of(const Vec2& p) const {
     const int cx = std::clamp(static_cast<int>(std::floor((p.x() - origin_.x()) / cell_)), 0, nx_ - 1);
