@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_maps.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -366,9 +368,7 @@ TEST(FootholdPruning, LandGivesTheBruteForceResultOnRandomFields) {
       for (std::uint64_t seed = 1; seed <= 6; ++seed) {
         MapSpec m;
         m.random = RandomField{density, seed};
-        std::vector<Vec2> pad;
-        for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, m.start, m.start_yaw));
-        const Terrain terrain(m, pad);
+        const Terrain terrain(m, test::start_pad(robot, m));
         const TransitionModel model(robot, terrain, params, 0);
         Rng rng(seed);
         HexState x = model.start_state();

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_maps.h"
+
 #include <cmath>
 #include <vector>
 
@@ -18,19 +20,10 @@ using namespace hexplan;
 namespace {
 
 Terrain grid_terrain(const Robot& robot, double resolution, int random_points, std::uint64_t seed) {
-  MapSpec m;
+  MapSpec m = resolution > 0 ? test::flat_field(resolution) : MapSpec{};
   m.bounds = Bounds{-2, 10.5, -2.5, 2.5};
-  if (resolution > 0) {
-    Shape r;
-    r.min = Vec2(-2, -2.5);
-    r.max = Vec2(10.5, 2.5);
-    m.regions.push_back(r);
-    m.resolution = resolution;
-  }
   if (random_points > 0) m.points = random_field_points(m.bounds, random_points, seed);
-  std::vector<Vec2> pad;
-  for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, m.start, m.start_yaw));
-  return Terrain(m, pad);
+  return Terrain(m, test::start_pad(robot, m));
 }
 
 // The action space from its definition (no re-placement moves: the paper preset).

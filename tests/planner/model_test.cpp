@@ -6,26 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include "test_maps.h"
+
 #include <cmath>
 
 using namespace hexplan;
 
 namespace {
-MapSpec flat_map(double resolution = 0.1) {
-  MapSpec m;
-  m.name = "flat";
-  Shape r;
-  r.min = Vec2(-2, -2.5);
-  r.max = Vec2(10.5, 2.5);
-  m.regions.push_back(r);
-  m.resolution = resolution;
-  return m;
-}
-std::vector<Vec2> pad(const Robot& robot, const MapSpec& m) {
-  std::vector<Vec2> p;
-  for (int i = 0; i < kLegs; ++i) p.push_back(robot.nominal_foothold(i, m.start, m.start_yaw));
-  return p;
-}
 }  // namespace
 
 TEST(SupportStates, TableIHasTheFortyTwoStatesInOrder) {
@@ -72,8 +59,8 @@ TEST(Terrain, RegionGridMinusHolesPlusStartPad) {
 
 TEST(Model, KinematicMarginsAndMaxStepAtTheNominalStance) {
   const Robot robot;
-  const MapSpec m = flat_map();
-  const Terrain terrain(m, pad(robot, m));
+  const MapSpec m = test::flat_field();
+  const Terrain terrain(m, test::start_pad(robot, m));
   const TransitionModel model(robot, terrain, Params{}, 0);
   const HexState x = model.start_state();
   // KM along +x (hand-computed on the sector geometry):
@@ -116,7 +103,7 @@ TEST(Model, FastFeasibilityAndMarginsMatchThePlainHullComputation) {
   const Robot robot;
   MapSpec m;
   m.random = RandomField{350, 5};
-  const Terrain terrain(m, pad(robot, m));
+  const Terrain terrain(m, test::start_pad(robot, m));
   const TransitionModel model(robot, terrain, Params{}, 0);
   Rng rng(9);
   int states = 0, options = 0;

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_maps.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -42,15 +44,8 @@ double chi_square_critical(int df, double alpha) {
 // A flat 0.1 m grid around the start (every swing leg has tens of candidate footholds),
 // with the robot's start pad.
 Terrain flat_grid(const Robot& robot) {
-  MapSpec m;
-  Shape r;
-  r.min = Vec2(-2, -2.5);
-  r.max = Vec2(10.5, 2.5);
-  m.regions.push_back(r);
-  m.resolution = 0.1;
-  std::vector<Vec2> pad;
-  for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, m.start, m.start_yaw));
-  return Terrain(m, pad);
+  const MapSpec m = test::flat_field(0.1);
+  return Terrain(m, test::start_pad(robot, m));
 }
 
 // The start stance with L6 held up (an environmental fault leg, not broken): five feet on

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_maps.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -20,12 +22,6 @@ using namespace hexplan;
 namespace {
 
 const double kC30 = std::cos(M_PI / 6);  // cos 30 deg
-
-std::vector<Vec2> pad(const Robot& robot, const MapSpec& m) {
-  std::vector<Vec2> p;
-  for (int i = 0; i < kLegs; ++i) p.push_back(robot.nominal_foothold(i, m.start, m.start_yaw));
-  return p;
-}
 
 const SupportOption* find_option(const std::vector<SupportOption>& opts, LegMask s) {
   for (const auto& o : opts)
@@ -59,7 +55,7 @@ TEST(Rules, AntiLoopDropsTheReachingSupportStateUnlessItMovesTheBody) {
   // So MS of 111111 and of the tripod L2 L4 L6 is 0.005 m < 0.01 m.
   const Robot robot;
   MapSpec m;
-  const Terrain terrain(m, pad(robot, m));
+  const Terrain terrain(m, test::start_pad(robot, m));
   const TransitionModel model(robot, terrain, Params{}, 0);
   const double km1 = 0.5 * (std::sqrt(3.0) - 1);
   HexState x = model.start_state();
@@ -99,7 +95,7 @@ TEST(Rules, NullActionIsASmallBodyMoveWithNoFootMovedAndNoContactChanged) {
   const Robot robot;
   MapSpec m;
   m.points.push_back(robot.nominal_foothold(1, Vec2(0.02, 0), 0));  // L2's nominal foot 2 cm ahead
-  const Terrain terrain(m, pad(robot, m));
+  const Terrain terrain(m, test::start_pad(robot, m));
   const TransitionModel model(robot, terrain, Params{}, 0);
   const HexState x = model.start_state();
   HexState y = x;
@@ -137,7 +133,7 @@ TEST(Rules, FootholdScoreOrdersTheCandidatesOfASwingLeg) {
   MapSpec m;
   const Vec2 q(0.1, 1.08);
   m.points.push_back(q);
-  const Terrain terrain(m, pad(robot, m));
+  const Terrain terrain(m, test::start_pad(robot, m));
   const TransitionModel model(robot, terrain, Params{}, 0);
   const HexState x = model.start_state();
   const std::optional<SupportOption> s = option_of(model, x, kAllButL2);
@@ -173,7 +169,7 @@ TEST(Rules, FootholdsPerActionAddsTheNextBestCombinationsToTheActionSpace) {
   const Robot robot;
   MapSpec m;
   m.points.push_back(Vec2(0.1, 1.08));
-  const Terrain terrain(m, pad(robot, m));
+  const Terrain terrain(m, test::start_pad(robot, m));
   Params one, two;
   two.footholds_per_action = 2;
   const TransitionModel m1(robot, terrain, one, 0), m2(robot, terrain, two, 0);
@@ -201,13 +197,8 @@ TEST(Rules, AboveSixtyFourCombinationsEachSwingLegKeepsItsTopKByKinematicMargin)
   // swing foot's KM along MD (+x) is at least the 4th largest KM among the free grid points
   // in its sector at the new body pose.
   const Robot robot;
-  MapSpec m;
-  Shape r;
-  r.min = Vec2(-2, -2.5);
-  r.max = Vec2(10.5, 2.5);
-  m.regions.push_back(r);
-  m.resolution = 0.1;
-  const Terrain terrain(m, pad(robot, m));
+  const MapSpec m = test::flat_field(0.1);
+  const Terrain terrain(m, test::start_pad(robot, m));
   const TransitionModel model(robot, terrain, Params{}, 0);
   const HexState x = model.start_state();
   const std::optional<SupportOption> s = option_of(model, x, kTripodA);
@@ -255,7 +246,7 @@ TEST(Rules, EnvironmentalFaultLegIsHeldUpAndLandsWhenAFootholdAppears) {
   };
   for (bool with_point : {false, true}) {
     const MapSpec m = build(with_point);
-    const Terrain terrain(m, pad(robot, m));
+    const Terrain terrain(m, test::start_pad(robot, m));
     const TransitionModel model(robot, terrain, Params{}, 0);
     HexState x = model.start_state();
     x.body = body;
@@ -291,11 +282,7 @@ TEST(Rules, StepCapStopsARunWithStatusBudgetAfterExactlyThatManyTransitions) {
   // ground the tripod gait commits one transition per iteration and is far from the goal
   // after 3 (each step <= KM_1 = 0.366 m, 3 steps < 8 m).
   PlanRequest req;
-  Shape r;
-  r.min = Vec2(-2, -2.5);
-  r.max = Vec2(10.5, 2.5);
-  req.map.regions.push_back(r);
-  req.map.resolution = 0.1;
+  req.map = test::flat_field(0.1);
   req.method = Method::Tripod;
   req.params.step_cap = 3;
   PlanRun run(req);
