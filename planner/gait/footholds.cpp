@@ -16,7 +16,8 @@ constexpr long kExhaustiveCombinations = 64;
 // any difference of two foothold scores (KM < 2 m, |SM| < 20 m on any map).
 constexpr double kNoNextLift = 100.0;
 // Unit vectors every 22.5 degrees: the directions of the support-function bound in land().
-constexpr double kBoundDirections[16][2] = {
+constexpr int kBoundCount = 16;
+constexpr double kBoundDirections[kBoundCount][2] = {
     {1, 0}, {0.9238795325112867, 0.3826834323650898}, {0.7071067811865476, 0.7071067811865476},
     {0.3826834323650898, 0.9238795325112867}, {0, 1}, {-0.3826834323650898, 0.9238795325112867},
     {-0.7071067811865476, 0.7071067811865476}, {-0.9238795325112867, 0.3826834323650898}, {-1, 0},
@@ -177,10 +178,15 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   long combinations = 1;
   for (int k = 0; k < n_swing; ++k) combinations *= size[k];
   if (combinations > 1) {  // a single combination needs no bound
-    auto& rel = scratch_points_;
-    rel.clear();
+    // The support function of the points relative to the COG in all 16 directions at
+    // once (one packed max per point), then its least value.
+    using Support = Eigen::Array<double, kBoundCount, 1>;
+    static const Support ux = Support::NullaryExpr([](Eigen::Index u) { return kBoundDirections[u][0]; });
+    static const Support uy = Support::NullaryExpr([](Eigen::Index u) { return kBoundDirections[u][1]; });
+    Support h = Support::Constant(-std::numeric_limits<double>::infinity());
+    const auto add = [&](const Vec2& q) { h = h.max(ux * q.x() + uy * q.y()); };
     for (int i = 0; i < kLegs; ++i)
-      if (has_leg(s, i)) rel.push_back(by_leg[i] - next.body);
+      if (has_leg(s, i)) add(by_leg[i] - next.body);
     // A leg of few kept candidates adds them all; one of many adds the corners of their
     // bounding box instead, which contains them (a support function at least as large:
     // still an upper bound, for a fraction of the work).
@@ -188,7 +194,7 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
     for (int k = 0; k < n_swing; ++k) {
       const auto& cand = scratch_candidates_[swing[k]];
       if (size[k] <= kBoxAbove) {
-        for (int c = 0; c < size[k]; ++c) rel.push_back(terrain_.foothold(cand[c].id) - next.body);
+        for (int c = 0; c < size[k]; ++c) add(terrain_.foothold(cand[c].id) - next.body);
         continue;
       }
       Vec2 lo = terrain_.foothold(cand[0].id), hi = lo;
@@ -199,18 +205,12 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
       }
       lo -= next.body;
       hi -= next.body;
-      rel.push_back(lo);
-      rel.push_back(hi);
-      rel.emplace_back(lo.x(), hi.y());
-      rel.emplace_back(hi.x(), lo.y());
+      add(lo);
+      add(hi);
+      add(Vec2(lo.x(), hi.y()));
+      add(Vec2(hi.x(), lo.y()));
     }
-    constexpr int kDirections = 16;
-    for (int u = 0; u < kDirections; ++u) {
-      const double ux = kBoundDirections[u][0], uy = kBoundDirections[u][1];
-      double h = -std::numeric_limits<double>::infinity();
-      for (const Vec2& q : rel) h = std::max(h, ux * q.x() + uy * q.y());
-      sm_bound = std::min(sm_bound, h);
-    }
+    sm_bound = h.minCoeff();
     sm_bound += 1e-9;
   }
   // With sway (the extended model, docs/model.md §6.3/§7.2) and four or five feet on the

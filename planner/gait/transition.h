@@ -292,7 +292,6 @@ private:
   mutable std::array<std::vector<Candidate>, kLegs> scratch_candidates_;
   mutable std::vector<FootholdId> scratch_ids_;
   mutable std::vector<std::uint32_t> slot_buffer_;
-  mutable std::vector<Vec2> scratch_points_;
   // crippled(): per mask of legs out, 1 when the working legs can walk, 0 when not, -1 not
   // yet known (check_stance runs once per mask, on first use).
   mutable std::array<std::int8_t, 64> walkable_{};
