@@ -16,6 +16,12 @@ constexpr long kExhaustiveCombinations = 64;
 // any difference of two foothold scores (KM < 2 m, |SM| < 20 m on any map).
 constexpr double kNoNextLift = 100.0;
 // Unit vectors every 22.5 degrees: the directions of the support-function bound in land().
+// The window walk of land(): the footholds it aims to read per leg (the least count whose
+// square exceeds kExhaustiveCombinations; it reads up to twice that), the step (m) by which
+// it moves a leg's KM threshold, and the first threshold's depth below the largest KM bound
+// of a whole walk (m).
+constexpr int kWindowTarget = 9;
+constexpr double kWindowStep = 0.02, kWindowDepth = 0.3;
 constexpr int kBoundCount = 16;
 constexpr double kBoundDirections[kBoundCount][2] = {
     {1, 0}, {0.9238795325112867, 0.3826834323650898}, {0.7071067811865476, 0.7071067811865476},
@@ -48,40 +54,62 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   int n_occupied = 0;
   for (int j = 0; j < kLegs; ++j)
     if (has_leg(s, j)) occupied_ids[n_occupied++] = x.foot[j];
-  std::array<int, kLegs> swing{};
+  for (int i = 0; i < kLegs; ++i) next.foot[i] = has_leg(s, i) ? x.foot[i] : kNoFoothold;
+  // The legs land() places: the swing legs that are not broken (a broken leg is lifted for
+  // good, never lands again).
+  const LegMask to_place = static_cast<LegMask>(kAllLegs & ~s & ~x.broken);
   std::array<AnnularSector, kLegs> sectors;
-  int n_swing = 0;
-  long product = 1;
-  for (int i = 0; i < kLegs; ++i) {
-    if (has_leg(s, i)) {
-      next.foot[i] = x.foot[i];
-      continue;
-    }
-    next.foot[i] = kNoFoothold;
-    if (has_leg(x.broken, i)) continue;  // a broken leg is lifted for good, never lands again
-    const AnnularSector& ws = sectors[i] = workspace(i, next.body);
+  // Leg i's candidates: the free footholds of its workspace, each with an upper bound on
+  // its KM; with km_floor > 0, only those whose bound reaches km_floor, read from the
+  // cells that can hold them (the window walk, below). Returns the largest bound seen.
+  const auto gather = [&](int i, double km_floor) {
+    const AnnularSector& ws = sectors[i];
     auto& cand = scratch_candidates_[i];
     cand.clear();
-    // An upper bound on each candidate's KM without its square root and divisions, padded
-    // far beyond rounding, that spares the exact KM of most candidates when only the top k
-    // are kept. KM = max(0, min(t_outer, t_inner, t_lo, t_hi)) (exit_distance_inside), and
-    // with q = p - apex, qd = q.back, h2 = |q|^2 - qd^2: t_outer = -qd + sqrt(r_max^2 - h2)
+    // The bound, without square root or division, padded far beyond rounding: KM =
+    // max(0, min(t_outer, t_inner, t_lo, t_hi)) (exit_distance_inside), and with
+    // q = p - apex, qd = q.back, h2 = |q|^2 - qd^2: t_outer = -qd + sqrt(r_max^2 - h2)
     // <= -qd + r_max - h2 / (2 r_max) (sqrt concave), and each ray term is linear in q.
     const double rate_lo = cross(ws.ray_lo, back), rate_hi = cross(back, ws.ray_hi);
     const double inv_lo = rate_lo < 0 ? -1.0 / rate_lo : 0.0, inv_hi = rate_hi < 0 ? -1.0 / rate_hi : 0.0;
     const double half_inv_r = 0.5 / ws.r_max;
-    terrain_.for_each_in(ws, [&](FootholdId id, const Vec2& p) {
-      const Vec2 q = p - ws.apex;
-      const double qd = q.dot(back);
-      double t = -qd + ws.r_max - (q.squaredNorm() - qd * qd) * half_inv_r;
-      if (rate_lo < 0) t = std::min(t, cross(ws.ray_lo, q) * inv_lo);
-      if (rate_hi < 0) t = std::min(t, cross(q, ws.ray_hi) * inv_hi);
-      // (Filled in place: a pushed temporary costs a store-forwarding stall per point.)
-      Candidate& c = cand.emplace_back();
-      c.id = id;
-      c.km = 0;
-      c.km_bound = std::max(0.0, t) * (1 + 1e-12) + 1e-7;
-    });
+    // The points: the whole sector, or the window: a point whose KM reaches km_floor stays
+    // in the sector while it moves km_floor along `back`, so it lies in the sector's box and
+    // in that box moved by -km_floor back (both widened by 1 um against rounding).
+    double largest = 0;
+    if (km_floor > 0) {
+      auto& hits = scratch_hits_;
+      const auto [lo, hi] = ws.bounds();
+      const Vec2 shift = -km_floor * back, widen = Vec2::Constant(1e-6);
+      terrain_.collect_in(ws, lo.cwiseMax(lo + shift) - widen, hi.cwiseMin(hi + shift) + widen, hits);
+      cand.resize(hits.size());
+      std::size_t n = 0;
+      for (const Terrain::Hit& h : hits) {
+        const Vec2 q = h.p - ws.apex;
+        const double qd = q.dot(back);
+        double t = -qd + ws.r_max - (q.squaredNorm() - qd * qd) * half_inv_r;
+        if (rate_lo < 0) t = std::min(t, cross(ws.ray_lo, q) * inv_lo);
+        if (rate_hi < 0) t = std::min(t, cross(q, ws.ray_hi) * inv_hi);
+        const double bound = std::max(0.0, t) * (1 + 1e-12) + 1e-7;
+        cand[n] = {h.id, 0.0, bound};
+        n += bound >= km_floor;
+      }
+      cand.resize(n);
+    } else {
+      terrain_.for_each_in(ws, [&](FootholdId id, const Vec2& p) {
+        const Vec2 q = p - ws.apex;
+        const double qd = q.dot(back);
+        double t = -qd + ws.r_max - (q.squaredNorm() - qd * qd) * half_inv_r;
+        if (rate_lo < 0) t = std::min(t, cross(ws.ray_lo, q) * inv_lo);
+        if (rate_hi < 0) t = std::min(t, cross(q, ws.ray_hi) * inv_hi);
+        // (Filled in place: a pushed temporary costs a store-forwarding stall per point.)
+        Candidate& c = cand.emplace_back();
+        c.id = id;
+        c.km = 0;
+        c.km_bound = std::max(0.0, t) * (1 + 1e-12) + 1e-7;
+        largest = std::max(largest, c.km_bound);
+      });
+    }
     // Minus the footholds a support foot already stands on: those in the sector were
     // visited (for_each_in visits exactly the points contains() admits). Rarely any: with
     // disjoint workspaces a support foot stands in its own leg's sector only.
@@ -94,13 +122,8 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
           break;
         }
     }
-    if (cand.empty()) {
-      if (!fault_tolerant) return false;
-      continue;  // environmental fault leg: held up, floats at its nominal position
-    }
-    swing[n_swing++] = i;
-    product = std::min(product * static_cast<long>(cand.size()), kExhaustiveCombinations + 1);
-  }
+    return largest;
+  };
   // Candidates best kinematic margin first; ties: nearer the nominal foothold, then lower x,
   // then lower y. Distinct footholds differ in position, so this is a strict total order and
   // the kept prefix does not depend on the order the terrain listed them in: above 64
@@ -114,6 +137,85 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
     if (na != nb) return na < nb;
     return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
   };
+  // Puts the best `keep` (<= 16, <= its size) of leg i's candidates first, in order, with
+  // their exact KM, by insertion: a candidate whose KM bound is below the last kept KM
+  // cannot enter (it is worse by KM), so its exact KM is never needed.
+  const auto keep_best = [&](int i, int keep) {
+    auto& cand = scratch_candidates_[i];
+    const AnnularSector& ws = sectors[i];
+    nominal = next.body + nominal_offset_[i];
+    std::array<Candidate, 16> top;
+    int n_top = 0;
+    for (Candidate& c : cand) {
+      if (n_top == keep && c.km_bound < top[keep - 1].km) continue;
+      c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
+      if (n_top == keep && !better(c, top[keep - 1])) continue;
+      int pos = n_top < keep ? n_top++ : keep - 1;
+      for (; pos > 0 && better(c, top[pos - 1]); --pos) top[pos] = top[pos - 1];
+      top[pos] = c;
+    }
+    std::copy(top.begin(), top.begin() + keep, cand.begin());
+  };
+  // The window walk, when two or more legs are placed (so that the top-k rule of §6.3 may
+  // apply): leg i reads only the footholds whose KM bound reaches window_km_[i], and keeps
+  // them when the k-th best of them (k = top_k) has an exact KM that reaches it. Every
+  // foothold better than those k (by KM first) is then among them, so they are the leg's
+  // top k, and the leg has at least as many candidates as were read. When the product of
+  // those counts exceeds 64 the top-k rule applies whatever the true counts, and the
+  // landing is exactly the one the whole walk gives; otherwise the legs read through the
+  // window are walked again in whole. The threshold is a guess, moved after each landing
+  // towards kWindowTarget..2 kWindowTarget footholds read (9 * 9 > 64): it changes how
+  // much is read, never the result.
+  const int top_k = params_.foothold_top_k;
+  const bool try_window = leg_count(to_place) >= 2 && top_k >= 1 && top_k <= kWindowTarget;
+  LegMask windowed = 0;  // legs whose top k came through the window
+  for (int i = 0; i < kLegs; ++i) {
+    if (!has_leg(to_place, i)) continue;
+    sectors[i] = workspace(i, next.body);
+    auto& cand = scratch_candidates_[i];
+    double& floor = window_km_[i];
+    if (try_window && floor > 0) {
+      gather(i, floor);
+      const int read = static_cast<int>(cand.size());
+      if (read >= top_k) {
+        keep_best(i, top_k);
+        if (cand[static_cast<std::size_t>(top_k - 1)].km >= floor) {
+          windowed |= leg_bit(i);
+          if (read > 2 * kWindowTarget) floor += kWindowStep;
+          if (read < kWindowTarget) floor = std::max(0.0, floor - kWindowStep);
+          continue;
+        }
+      }
+      floor = std::max(0.0, floor - 2 * kWindowStep);
+    }
+    const double largest = gather(i, 0.0);
+    if (try_window && floor == 0 && cand.size() >= 2 * kWindowTarget) floor = largest - kWindowDepth;
+  }
+  std::array<int, kLegs> swing{};
+  int n_swing = 0;
+  long product = 1;
+  const auto count_swing_legs = [&] {
+    n_swing = 0;
+    product = 1;
+    for (int i = 0; i < kLegs; ++i) {
+      if (!has_leg(to_place, i) || scratch_candidates_[i].empty()) continue;
+      swing[n_swing++] = i;
+      product = std::min(product * static_cast<long>(scratch_candidates_[i].size()), kExhaustiveCombinations + 1);
+    }
+  };
+  count_swing_legs();
+  if (windowed && product <= kExhaustiveCombinations) {  // the counts read do not settle the rule
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(windowed, i)) gather(i, 0.0);
+    windowed = 0;
+    count_swing_legs();
+  }
+  // A leg without a free foothold in reach makes the transition impossible, or with fault
+  // tolerance is held up: an environmental fault leg, floating at its nominal position.
+  if (!fault_tolerant)
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(to_place, i) && scratch_candidates_[i].empty()) return false;
+
   std::array<int, kLegs> size{};
   // ordered[k]: how many of the kept candidates of swing leg k are in their final order
   // (the rest of the kept ones follow, unordered, and are ordered on first read: the search
@@ -125,6 +227,10 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
     const AnnularSector& ws = sectors[swing[k]];
     const int n = static_cast<int>(cand.size());
     size[k] = product > kExhaustiveCombinations ? std::min(n, params_.foothold_top_k) : n;
+    if (has_leg(windowed, swing[k])) {  // its top k are first, in order (keep_best)
+      ordered[k] = size[k];
+      continue;
+    }
     if (size[k] == n || size[k] > 16) {
       for (Candidate& c : cand) c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
       if (size[k] < n) {
@@ -137,20 +243,7 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
       continue;
     }
     ordered[k] = size[k];
-    // The top size[k] in order, kept by insertion; a candidate whose KM bound is below the
-    // last kept KM cannot enter (it is worse by KM), so its exact KM is never needed.
-    const int keep = size[k];
-    std::array<Candidate, 16> top;
-    int n_top = 0;
-    for (Candidate& c : cand) {
-      if (n_top == keep && c.km_bound < top[keep - 1].km) continue;
-      c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
-      if (n_top == keep && !better(c, top[keep - 1])) continue;
-      int pos = n_top < keep ? n_top++ : keep - 1;
-      for (; pos > 0 && better(c, top[pos - 1]); --pos) top[pos] = top[pos - 1];
-      top[pos] = c;
-    }
-    std::copy(top.begin(), top.begin() + keep, cand.begin());
+    keep_best(swing[k], size[k]);
   }
 
   // Exhaustive search over the (kept) combinations; the best `count` distinct ones win.

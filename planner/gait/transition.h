@@ -290,6 +290,11 @@ private:
   mutable std::vector<HexState> scratch_states_;
   mutable std::vector<HexState> scratch_listed_;
   mutable std::array<std::vector<Candidate>, kLegs> scratch_candidates_;
+  mutable std::vector<Terrain::Hit> scratch_hits_;
+  // Per leg, the KM threshold of land()'s window walk (m; 0: walk the whole sector next
+  // time). A guess from the leg's last landings: it decides only how much of the terrain
+  // land() reads, never what it returns (see footholds.cpp).
+  mutable std::array<double, kLegs> window_km_{};
   mutable std::vector<FootholdId> scratch_ids_;
   mutable std::vector<std::uint32_t> slot_buffer_;
   // crippled(): per mask of legs out, 1 when the working legs can walk, 0 when not, -1 not

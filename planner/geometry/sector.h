@@ -34,8 +34,9 @@ struct AnnularSector {
     const Vec2 q = p - apex;
     const double r2 = q.squaredNorm();
     const double lo = std::max(0.0, r_min - tol), hi = r_max + tol;
-    if (r2 < lo * lo || r2 > hi * hi) return false;
-    return cross(ray_lo, q) >= -tol && cross(q, ray_hi) >= -tol;
+    // (Non-short-circuit: one test without branches, the same truth value.)
+    const double c_lo = cross(ray_lo, q), c_hi = cross(q, ray_hi);
+    return (int{r2 >= lo * lo} & int{r2 <= hi * hi} & int{c_lo >= -tol} & int{c_hi >= -tol}) != 0;
   }
 
   // True only when every point of the axis-aligned box [lo, hi] passes contains(p) (whose

@@ -41,25 +41,36 @@ public:
   // sort, no buffer): for callers whose result does not depend on the order.
   template <class Visit>
   void for_each_in(const AnnularSector& sector, Visit&& visit) const {
-    visit_until(sector, [&](FootholdId id, const Vec2& p) {
+    const auto [mn, mx] = sector.bounds();
+    visit_until(sector, mn, mx, [&](FootholdId id, const Vec2& p) {
       visit(id, p);
       return false;
     });
   }
+  // A foothold and its id, as collect_in lists them.
+  struct Hit {
+    Vec2 p;
+    FootholdId id;
+  };
+  // The footholds inside the sector (contains(), as for_each_in) that also lie in the box
+  // [lo, hi] (closed; pass infinite bounds for the whole sector), into `out` in cell order.
+  // The same set as for_each_in with a filter, without a branch per point: for land().
+  void collect_in(const AnnularSector& sector, const Vec2& lo, const Vec2& hi, std::vector<Hit>& out) const;
   // Whether some foothold inside the sector passes accept(id, point); stops at the first.
   template <class Accept>
   bool any_in(const AnnularSector& sector, Accept&& accept) const {
-    return visit_until(sector, accept);
+    const auto [mn, mx] = sector.bounds();
+    return visit_until(sector, mn, mx, accept);
   }
   // The foothold nearest p within tol (m), or kNoFoothold.
   FootholdId find(const Vec2& p, double tol) const;
 
 private:
-  // Passes each foothold inside the sector to stop(id, point), in cell order, until it
-  // returns true; returns whether it did.
+  // Passes each foothold inside the sector of the grid cells that meet the window [mn, mx]
+  // to stop(id, point), in cell order, until it returns true; returns whether it did.
   template <class Stop>
-  bool visit_until(const AnnularSector& sector, Stop&& stop) const {
-    const auto [mn, mx] = sector.bounds();
+  bool visit_until(const AnnularSector& sector, const Vec2& mn, const Vec2& mx, Stop&& stop) const {
+    if (!(mn.x() <= mx.x() && mn.y() <= mx.y())) return false;  // an empty window
     const auto [x0, y0] = cell_of(mn);
     const auto [x1, y1] = cell_of(mx);
     for (int cy = y0; cy <= y1; ++cy) {
