@@ -161,6 +161,10 @@ public:
   // would have: a search that tries few of a node's actions lands only those.
   void list_successors(const HexState& x, std::vector<HexState>& out) const;
   void land_listed(const HexState& x, HexState& y) const;
+  // land()'s window threshold for `leg` (m): its next landing with two or more legs to
+  // place reads only the footholds whose KM can reach it (0: the whole workspace). Set
+  // from the leg's earlier landings; it changes how much land() reads, never its result.
+  double window_threshold(int leg) const { return window_km_[leg]; }
   // One step of the free fault-tolerant gait (the expert). False when no non-null
   // feasible action exists.
   bool expert_step(const HexState& x, HexState& next) const;

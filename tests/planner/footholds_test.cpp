@@ -422,4 +422,68 @@ TEST(FootholdPruning, LandGivesTheBruteForceResultOnRandomFields) {
   EXPECT_GT(multi, 100);  // the count > 1 ranking is exercised
 }
 
+// The window walk (footholds.cpp): with two or more legs to place, a leg reads only the
+// footholds whose KM can reach its threshold, and the landing must still be the one the
+// rules give over the whole workspace. A 0.05 m grid (about 200 footholds per workspace)
+// with a hole band the left legs cross (so that some windows come up short and the legs
+// are walked again in whole), both presets: every landing of a random walk, each feasible
+// support state and step, compared with the literal scan of brute_land; at least 200 of
+// them go through the window (every leg to place has a threshold when land() is called).
+TEST(FootholdWindow, LandingsThroughTheWindowAreTheWholeWalksOnADenseGrid) {
+  const Robot robot;
+  long compared = 0, windowed = 0;
+  for (const char* preset : {"paper", "extended"}) {
+    const Params params = preset_params(preset);
+    MapSpec m = test::flat_field(0.05);
+    Shape band;
+    band.min = Vec2(1.0, 0.5);
+    band.max = Vec2(1.6, 2.5);
+    m.holes.push_back(band);
+    const Terrain terrain(m, test::start_pad(robot, m));
+    const TransitionModel model(robot, terrain, params, 0);
+    Rng rng(7);
+    HexState x = model.start_state();
+    for (int walk = 0; walk < 40; ++walk) {
+      std::vector<SupportOption> opts;
+      model.feasible_supports(x, opts);
+      for (const SupportOption& opt : opts) {
+        const LegMask to_place = static_cast<LegMask>(kAllLegs & ~opt.support & ~x.broken);
+        if (leg_count(to_place) < 2) continue;
+        std::array<double, 3> steps;
+        const int n_steps = TransitionModel::step_options(opt.max_step, steps);
+        for (int j = 0; j < n_steps; ++j) {
+          bool through_window = true;
+          for (int i = 0; i < kLegs; ++i)
+            through_window = through_window && (!has_leg(to_place, i) || model.window_threshold(i) > 0);
+          std::vector<HexState> out;
+          const bool ok = model.land(x, opt, steps[j], 1, out);
+          // The best two, to tell a near tie (scores within 1e-9, which rounding may order
+          // either way) from a landing that must be the same.
+          const std::vector<Scored> want =
+              brute_land(robot, terrain, params, x, opt, steps[j], 2, nullptr, model.headings().size() > 1);
+          const std::string where = std::string(preset) + " walk " + std::to_string(walk) + " s " +
+                                    support_state_string(opt.support) + " step " + std::to_string(j);
+          ASSERT_EQ(ok, !want.empty()) << where;
+          ASSERT_EQ(out.size(), want.empty() ? 0u : 1u) << where;
+          if (!want.empty()) {
+            const bool tie = want.size() > 1 && want[0].keeps_next_lift == want[1].keeps_next_lift &&
+                             want[0].score - want[1].score < 1e-9;
+            if (!tie) {
+              EXPECT_EQ(out[0].foot, want[0].foot) << where;
+              EXPECT_NEAR(out[0].margin, want[0].sm, 1e-9) << where;
+            }
+          }
+          ++compared;
+          windowed += through_window;
+        }
+      }
+      HexState next;
+      if (!model.random_step(x, rng, next)) break;
+      x = next;
+    }
+  }
+  EXPECT_GT(compared, 400);
+  EXPECT_GT(windowed, 200);
+}
+
 }  // namespace

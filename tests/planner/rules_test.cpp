@@ -446,6 +446,55 @@ TEST(PeriodicGaits, WaveSwingsOneLegAtATimeInTheOrderL3L2L1L4L5L6) {
   }
 }
 
+TEST(PeriodicGaits, ATinyWorkspaceStopsTheTripodByNStopAndTheWaveByAWholeCycle) {
+  // A robot whose workspace is the annular sector r in [0.495, 0.505] m from the coxa end,
+  // +-0.5 deg: no two of its points are farther apart than its opposite corners, d =
+  // sqrt((0.505 - 0.495)^2 cos^2(0.5 deg) + (0.505 + 0.495)^2 sin^2(0.5 deg)) = 0.01327 m.
+  // A foot's KM (how far the body moves before the foot leaves its sector) is at most d,
+  // so every step MS_s <= d, and every transition advances less than d < eps = 0.1 m.
+  // Footholds: a 2 mm lattice around each nominal foothold, from -0.02 to +0.10 m in x and
+  // +-0.015 m in y, so that a swing leg always finds one (the body moves along +x, at most
+  // 6 d = 0.080 m in the transitions below, and the sector spans d).
+  RobotGeometry tiny;
+  tiny.workspace_r_min = 0.495;
+  tiny.workspace_r_max = 0.505;
+  tiny.workspace_half_angle_deg = 0.5;
+  tiny.nominal_reach = 0.5;
+  const double d = std::hypot(0.01 * std::cos(0.5 * M_PI / 180), 1.0 * std::sin(0.5 * M_PI / 180));
+  ASSERT_NEAR(d, 0.01327, 1e-5);
+  ASSERT_LT(6 * d, 0.1);
+  const Robot robot(tiny);
+  PlanRequest req;
+  req.robot = tiny;
+  req.map.goal = Vec2(8, 0);
+  req.map.bounds = Bounds{-3, 10, -3, 3};
+  for (int leg = 0; leg < kLegs; ++leg) {
+    const Vec2 nominal = robot.nominal_foothold(leg, Vec2::Zero(), 0.0);
+    for (int i = -10; i <= 50; ++i)
+      for (int j = -7; j <= 7; ++j) req.map.points.push_back(nominal + Vec2(0.002 * i, 0.002 * j));
+  }
+  req.params.progress_eps = 0.1;
+  req.params.n_stop = 4;
+  req.params.step_cap = 100;
+  // Tripod: the stuck rule N_stop. Each transition makes no progress, so the 4th is the
+  // N_stop-th in a row: NoProgress after 4 transitions, 5 states.
+  req.method = Method::Tripod;
+  const Plan tripod = make_plan(req);
+  EXPECT_EQ(tripod.result.stop, StopReason::NoProgress) << tripod.result.reason;
+  EXPECT_EQ(tripod.states.size(), 5u) << tripod.result.reason;
+  // Wave: not N_stop (it would stop at 4) but a whole cycle: the window is the last 6
+  // transitions, first full after the 6th, and sums to at most 6 d < eps then:
+  // WaveCycleNoProgress after exactly 6 transitions, 7 states.
+  req.method = Method::Wave;
+  const Plan wave = make_plan(req);
+  EXPECT_EQ(wave.result.stop, StopReason::WaveCycleNoProgress) << wave.result.reason;
+  EXPECT_EQ(wave.states.size(), 7u) << wave.result.reason;
+  // Every transition of both moved the body by at most d.
+  for (const Plan* p : {&tripod, &wave})
+    for (std::size_t k = 1; k < p->states.size(); ++k)
+      EXPECT_LE((p->states[k].body - p->states[k - 1].body).norm(), d + 1e-12) << "transition " << k;
+}
+
 TEST(Rules, NodeCapStopsSlidingMctsWithStatusBudget) {
   // §8.1: the node cap ends a run with status budget. Sliding-MCTS adds at most one node per
   // sample (§8.7: one untried action expanded) and needs N_Samp = 500 samples for its first

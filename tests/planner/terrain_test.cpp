@@ -8,8 +8,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <set>
+#include <vector>
 
 using namespace hexplan;
 
@@ -208,4 +210,52 @@ TEST(TerrainQuery, ForEachInVisitsExactlyThePointsTheSectorContains) {
     visited_total += static_cast<int>(seen.size());
   }
   EXPECT_GT(visited_total, 1000);  // the sectors do hold points (not a vacuous comparison)
+}
+
+TEST(TerrainQuery, CollectInListsExactlyTheSectorsFootholdsInTheBox) {
+  // collect_in(sector, lo, hi) is for_each_in with the box [lo, hi] as a filter: compared
+  // with a scan of every point (contains() and the closed box), on the grid and off it,
+  // with a box around part of the sector, an infinite one (the whole sector) and an empty
+  // one (lo > hi: nothing).
+  Rng rng(20261218);
+  MapSpec m;
+  m.resolution = 0.05;
+  m.regions.push_back(rect(-2, -2, 2, 2));
+  for (int k = 0; k < 300; ++k) m.points.push_back(Vec2(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)));
+  const Terrain t(m, {});
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<Terrain::Hit> hits;
+  int listed_total = 0, partial = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const Vec2 apex(rng.uniform(-2.2, 2.2), rng.uniform(-2.2, 2.2));
+    const AnnularSector sector(apex, rng.uniform(-M_PI, M_PI), rng.uniform(0, 0.4), rng.uniform(0.5, 1.2),
+                               rng.uniform(0.1, M_PI / 2));
+    Vec2 lo(-inf, -inf), hi(inf, inf);
+    if (trial % 3 == 1) {  // a box that cuts the sector
+      lo = apex + Vec2(rng.uniform(-1, 0.5), rng.uniform(-1, 0.5));
+      hi = lo + Vec2(rng.uniform(0.1, 1), rng.uniform(0.1, 1));
+    } else if (trial % 3 == 2 && trial % 5 == 0) {  // empty
+      lo = apex + Vec2(0.1, 0);
+      hi = apex;
+    }
+    std::set<FootholdId> expected;
+    for (std::size_t id = 0; id < t.size(); ++id) {
+      const Vec2& p = t.footholds()[id];
+      if (sector.contains(p) && p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y())
+        expected.insert(static_cast<FootholdId>(id));
+    }
+    t.collect_in(sector, lo, hi, hits);
+    std::multiset<FootholdId> seen;
+    for (const Terrain::Hit& h : hits) {
+      EXPECT_EQ(h.p, t.foothold(h.id));
+      seen.insert(h.id);
+    }
+    EXPECT_EQ(std::set<FootholdId>(seen.begin(), seen.end()), expected);
+    EXPECT_EQ(seen.size(), expected.size());  // each once
+    listed_total += static_cast<int>(seen.size());
+    partial += trial % 3 == 1 && !expected.empty();
+  }
+  EXPECT_GT(listed_total, 1000);  // the sectors do hold points (not a vacuous comparison)
+  EXPECT_GT(partial, 30);         // and the cutting boxes keep some of them
 }
