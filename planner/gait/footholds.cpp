@@ -15,13 +15,13 @@ constexpr long kExhaustiveCombinations = 64;
 // m, the score penalty of a landing after which the next leg cannot be lifted: larger than
 // any difference of two foothold scores (KM < 2 m, |SM| < 20 m on any map).
 constexpr double kNoNextLift = 100.0;
-// Unit vectors every 22.5 degrees: the directions of the support-function bound in land().
 // The window walk of land(): the footholds it aims to read per leg (the least count whose
 // square exceeds kExhaustiveCombinations; it reads up to twice that), the step (m) by which
 // it moves a leg's KM threshold, and the first threshold's depth below the largest KM bound
 // of a whole walk (m).
 constexpr int kWindowTarget = 9;
 constexpr double kWindowStep = 0.02, kWindowDepth = 0.3;
+// Unit vectors every 22.5 degrees: the directions of the support-function bound in land().
 constexpr int kBoundCount = 16;
 constexpr double kBoundDirections[kBoundCount][2] = {
     {1, 0}, {0.9238795325112867, 0.3826834323650898}, {0.7071067811865476, 0.7071067811865476},
@@ -61,7 +61,8 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   std::array<AnnularSector, kLegs> sectors;
   // Leg i's candidates: the free footholds of its workspace, each with an upper bound on
   // its KM; with km_floor > 0, only those whose bound reaches km_floor, read from the
-  // cells that can hold them (the window walk, below). Returns the largest bound seen.
+  // cells that can hold them (the window walk, below). Returns the largest bound of a
+  // whole walk (0 for a window).
   const auto gather = [&](int i, double km_floor) {
     const AnnularSector& ws = sectors[i];
     auto& cand = scratch_candidates_[i];
@@ -189,7 +190,7 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
       floor = std::max(0.0, floor - 2 * kWindowStep);
     }
     const double largest = gather(i, 0.0);
-    if (try_window && floor == 0 && cand.size() >= 2 * kWindowTarget) floor = largest - kWindowDepth;
+    if (try_window && floor <= 0 && cand.size() >= 2 * kWindowTarget) floor = std::max(0.0, largest - kWindowDepth);
   }
   std::array<int, kLegs> swing{};
   int n_swing = 0;
