@@ -77,6 +77,14 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
     // The points: the whole sector, or the window: a point whose KM reaches km_floor stays
     // in the sector while it moves km_floor along `back`, so it lies in the sector's box and
     // in that box moved by -km_floor back (both widened by 1 um against rounding).
+    const auto km_bound = [&](const Vec2& p) {
+      const Vec2 q = p - ws.apex;
+      const double qd = q.dot(back);
+      double t = -qd + ws.r_max - (q.squaredNorm() - qd * qd) * half_inv_r;
+      if (rate_lo < 0) t = std::min(t, cross(ws.ray_lo, q) * inv_lo);
+      if (rate_hi < 0) t = std::min(t, cross(q, ws.ray_hi) * inv_hi);
+      return std::max(0.0, t) * (1 + 1e-12) + 1e-7;
+    };
     double largest = 0;
     if (km_floor > 0) {
       auto& hits = scratch_hits_;
@@ -85,29 +93,19 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
       terrain_.collect_in(ws, lo.cwiseMax(lo + shift) - widen, hi.cwiseMin(hi + shift) + widen, hits);
       cand.resize(hits.size());
       std::size_t n = 0;
-      for (const Terrain::Hit& h : hits) {
-        const Vec2 q = h.p - ws.apex;
-        const double qd = q.dot(back);
-        double t = -qd + ws.r_max - (q.squaredNorm() - qd * qd) * half_inv_r;
-        if (rate_lo < 0) t = std::min(t, cross(ws.ray_lo, q) * inv_lo);
-        if (rate_hi < 0) t = std::min(t, cross(q, ws.ray_hi) * inv_hi);
-        const double bound = std::max(0.0, t) * (1 + 1e-12) + 1e-7;
+      for (const Terrain::Hit& h : hits) {  // each written, kept when its bound reaches the floor
+        const double bound = km_bound(h.p);
         cand[n] = {h.id, 0.0, bound};
         n += bound >= km_floor;
       }
       cand.resize(n);
     } else {
       terrain_.for_each_in(ws, [&](FootholdId id, const Vec2& p) {
-        const Vec2 q = p - ws.apex;
-        const double qd = q.dot(back);
-        double t = -qd + ws.r_max - (q.squaredNorm() - qd * qd) * half_inv_r;
-        if (rate_lo < 0) t = std::min(t, cross(ws.ray_lo, q) * inv_lo);
-        if (rate_hi < 0) t = std::min(t, cross(q, ws.ray_hi) * inv_hi);
         // (Filled in place: a pushed temporary costs a store-forwarding stall per point.)
         Candidate& c = cand.emplace_back();
         c.id = id;
         c.km = 0;
-        c.km_bound = std::max(0.0, t) * (1 + 1e-12) + 1e-7;
+        c.km_bound = km_bound(p);
         largest = std::max(largest, c.km_bound);
       });
     }

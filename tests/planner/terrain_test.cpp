@@ -179,13 +179,21 @@ TEST(TerrainRows, AMapPastTheComplexityLimitIsRefusedNamingIt) {
 // of the map for which AnnularSector::contains holds, each once. Sectors of every size and
 // heading, among them ones whose arcs and rays pass exactly through grid points (apex on
 // the grid, radii and ray directions at grid multiples), where the tolerance decides.
-TEST(TerrainQuery, ForEachInVisitsExactlyThePointsTheSectorContains) {
-  Rng rng(20261216);
+namespace {
+// The terrain of the query tests: a 0.05 m grid over [-2, 2]^2 and 300 points drawn from rng
+// in [-2.5, 2.5]^2.
+MapSpec query_map(Rng& rng) {
   MapSpec m;
   m.resolution = 0.05;
   m.regions.push_back(rect(-2, -2, 2, 2));
   for (int k = 0; k < 300; ++k) m.points.push_back(Vec2(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)));
-  const Terrain t(m, {});
+  return m;
+}
+}  // namespace
+
+TEST(TerrainQuery, ForEachInVisitsExactlyThePointsTheSectorContains) {
+  Rng rng(20261216);
+  const Terrain t(query_map(rng), {});
   int visited_total = 0;
   for (int trial = 0; trial < 400; ++trial) {
     SCOPED_TRACE("trial " + std::to_string(trial));
@@ -218,11 +226,7 @@ TEST(TerrainQuery, CollectInListsExactlyTheSectorsFootholdsInTheBox) {
   // with a box around part of the sector, an infinite one (the whole sector) and an empty
   // one (lo > hi: nothing).
   Rng rng(20261218);
-  MapSpec m;
-  m.resolution = 0.05;
-  m.regions.push_back(rect(-2, -2, 2, 2));
-  for (int k = 0; k < 300; ++k) m.points.push_back(Vec2(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)));
-  const Terrain t(m, {});
+  const Terrain t(query_map(rng), {});
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<Terrain::Hit> hits;
   int listed_total = 0, partial = 0;
