@@ -74,9 +74,6 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
     const double rate_lo = cross(ws.ray_lo, back), rate_hi = cross(back, ws.ray_hi);
     const double inv_lo = rate_lo < 0 ? -1.0 / rate_lo : 0.0, inv_hi = rate_hi < 0 ? -1.0 / rate_hi : 0.0;
     const double half_inv_r = 0.5 / ws.r_max;
-    // The points: the whole sector, or the window: a point whose KM reaches km_floor stays
-    // in the sector while it moves km_floor along `back`, so it lies in the sector's box and
-    // in that box moved by -km_floor back (both widened by 1 um against rounding).
     const auto km_bound = [&](const Vec2& p) {
       const Vec2 q = p - ws.apex;
       const double qd = q.dot(back);
@@ -87,6 +84,9 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
     };
     double largest = 0;
     if (km_floor > 0) {
+      // The window: a point whose KM reaches km_floor stays in the sector while it moves
+      // km_floor along `back`, so it lies in the sector's box and in that box moved by
+      // -km_floor back (both widened by 1 um against rounding).
       auto& hits = scratch_hits_;
       const auto [lo, hi] = ws.bounds();
       const Vec2 shift = -km_floor * back, widen = Vec2::Constant(1e-6);

@@ -233,39 +233,21 @@ void Terrain::query(const AnnularSector& sector, std::vector<FootholdId>& out) c
 void Terrain::collect_in(const AnnularSector& sector, const Vec2& lo, const Vec2& hi, std::vector<Hit>& out) const {
   out.clear();
   const auto [smin, smax] = sector.bounds();
-  const Vec2 mn = smin.cwiseMax(lo), mx = smax.cwiseMin(hi);
-  if (!(mn.x() <= mx.x() && mn.y() <= mx.y())) return;  // an empty window
-  const auto [x0, y0] = cell_of(mn);
-  const auto [x1, y1] = cell_of(mx);
   std::size_t n = 0;  // hits so far; out is sized ahead, each point written, n advanced when it is in
-  for (int cy = y0; cy <= y1; ++cy) {
-    const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(nx_);
-    for (int cx = x0; cx <= x1; ++cx) {
-      const std::size_t c = row + static_cast<std::size_t>(cx);
-      const std::uint32_t first = cell_start_[c], last = cell_start_[c + 1];
-      if (first == last) continue;
-      // As visit_until: a cell of several points wholly outside is skipped, one wholly
-      // inside (the sector and the box) is taken whole.
-      bool inside = false;
-      if (last - first >= 4) {
-        const Vec2 box_lo = cell_lo(cx, cy), box_hi = cell_hi(cx, cy);
-        if (cell_outside(sector, box_lo, box_hi)) continue;
-        inside = sector.contains_box(box_lo, box_hi) && (box_lo.array() >= lo.array()).all() &&
-                 (box_hi.array() <= hi.array()).all();
-      }
-      if (out.size() < n + (last - first)) out.resize(std::max<std::size_t>(2 * out.size(), n + (last - first)));
-      if (inside) {
-        for (std::uint32_t k = first; k < last; ++k, ++n) out[n] = {cell_points_[k], cell_items_[k]};
-        continue;
-      }
-      for (std::uint32_t k = first; k < last; ++k) {
-        const Vec2& p = cell_points_[k];
-        out[n] = {p, cell_items_[k]};
-        const int in_box = int{p.x() >= lo.x()} & int{p.x() <= hi.x()} & int{p.y() >= lo.y()} & int{p.y() <= hi.y()};
-        n += static_cast<std::size_t>(int{sector.contains(p)} & in_box);
-      }
+  visit_cells(sector, smin.cwiseMax(lo), smax.cwiseMin(hi), lo, hi, [&](std::uint32_t first, std::uint32_t last, bool inside) {
+    if (out.size() < n + (last - first)) out.resize(std::max<std::size_t>(2 * out.size(), n + (last - first)));
+    if (inside) {
+      for (std::uint32_t k = first; k < last; ++k, ++n) out[n] = {cell_points_[k], cell_items_[k]};
+      return false;
     }
-  }
+    for (std::uint32_t k = first; k < last; ++k) {
+      const Vec2& p = cell_points_[k];
+      out[n] = {p, cell_items_[k]};
+      const int in_box = int{p.x() >= lo.x()} & int{p.x() <= hi.x()} & int{p.y() >= lo.y()} & int{p.y() <= hi.y()};
+      n += static_cast<std::size_t>(int{sector.contains(p)} & in_box);
+    }
+    return false;
+  });
   out.resize(n);
 }
 

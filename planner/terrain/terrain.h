@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace hexplan {
@@ -41,8 +42,7 @@ public:
   // sort, no buffer): for callers whose result does not depend on the order.
   template <class Visit>
   void for_each_in(const AnnularSector& sector, Visit&& visit) const {
-    const auto [mn, mx] = sector.bounds();
-    visit_until(sector, mn, mx, [&](FootholdId id, const Vec2& p) {
+    visit_until(sector, [&](FootholdId id, const Vec2& p) {
       visit(id, p);
       return false;
     });
@@ -59,17 +59,35 @@ public:
   // Whether some foothold inside the sector passes accept(id, point); stops at the first.
   template <class Accept>
   bool any_in(const AnnularSector& sector, Accept&& accept) const {
-    const auto [mn, mx] = sector.bounds();
-    return visit_until(sector, mn, mx, accept);
+    return visit_until(sector, accept);
   }
   // The foothold nearest p within tol (m), or kNoFoothold.
   FootholdId find(const Vec2& p, double tol) const;
 
 private:
-  // Passes each foothold inside the sector of the grid cells that meet the window [mn, mx]
-  // to stop(id, point), in cell order, until it returns true; returns whether it did.
+  // Passes each foothold inside the sector to stop(id, point), in cell order, until it
+  // returns true; returns whether it did.
   template <class Stop>
-  bool visit_until(const AnnularSector& sector, const Vec2& mn, const Vec2& mx, Stop&& stop) const {
+  bool visit_until(const AnnularSector& sector, Stop&& stop) const {
+    const auto [mn, mx] = sector.bounds();
+    const Vec2 far = Vec2::Constant(std::numeric_limits<double>::infinity());
+    return visit_cells(sector, mn, mx, -far, far, [&](std::uint32_t first, std::uint32_t last, bool inside) {
+      for (std::uint32_t k = first; k < last; ++k) {
+        const Vec2& p = cell_points_[k];
+        if ((inside || sector.contains(p)) && stop(cell_items_[k], p)) return true;
+      }
+      return false;
+    });
+  }
+  // The grid walk behind visit_until and collect_in: calls cell(first, last, inside) for
+  // the points [first, last) of cell_points_ of each grid cell that meets [mn, mx] and
+  // holds any, row by row, until it returns true; returns whether it did. The cell tests
+  // pay for themselves only on cells of several points: such a cell wholly outside the
+  // sector is skipped, and `inside` says that its box lies wholly inside the sector and
+  // the box [in_lo, in_hi] (no test per point needed).
+  template <class Cell>
+  bool visit_cells(const AnnularSector& sector, const Vec2& mn, const Vec2& mx, const Vec2& in_lo, const Vec2& in_hi,
+                   Cell&& cell) const {
     if (!(mn.x() <= mx.x() && mn.y() <= mx.y())) return false;  // an empty window
     const auto [x0, y0] = cell_of(mn);
     const auto [x1, y1] = cell_of(mx);
@@ -78,18 +96,15 @@ private:
       for (int cx = x0; cx <= x1; ++cx) {
         const std::size_t c = row + static_cast<std::size_t>(cx);
         const std::uint32_t first = cell_start_[c], last = cell_start_[c + 1];
-        // The cell tests pay for themselves only on cells of several points: a cell
-        // wholly outside is skipped, one wholly inside is visited without a test per point.
+        if (first == last) continue;
         bool inside = false;
         if (last - first >= 4) {
           const Vec2 box_lo = cell_lo(cx, cy), box_hi = cell_hi(cx, cy);
           if (cell_outside(sector, box_lo, box_hi)) continue;
-          inside = sector.contains_box(box_lo, box_hi);
+          inside = sector.contains_box(box_lo, box_hi) && (box_lo.array() >= in_lo.array()).all() &&
+                   (box_hi.array() <= in_hi.array()).all();
         }
-        for (std::uint32_t k = first; k < last; ++k) {
-          const Vec2& p = cell_points_[k];
-          if ((inside || sector.contains(p)) && stop(cell_items_[k], p)) return true;
-        }
+        if (cell(first, last, inside)) return true;
       }
     }
     return false;
