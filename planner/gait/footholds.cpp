@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace hexplan {
@@ -39,6 +40,60 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
 
 bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, double step, int count,
                               std::vector<HexState>& out, bool fault_tolerant) const {
+  if (count != 1) return land_uncached(x, s, body, step, count, out, fault_tolerant);
+  // The result depends on the support state, the broken legs, the feet of the support
+  // legs, the body after the move, the step and fault tolerance; of x's index only
+  // through the result's index and broken legs (set below).
+  std::uint64_t body_x, body_y, step_bits;
+  std::memcpy(&body_x, &body.x(), 8);
+  std::memcpy(&body_y, &body.y(), 8);
+  std::memcpy(&step_bits, &step, 8);
+  constexpr std::uint64_t kMix = 0x9E3779B97F4A7C15ull;
+  const std::uint8_t ft = fault_tolerant ? kMemoFaultTolerant : 0;
+  std::uint64_t h = s | std::uint64_t{x.broken} << 6 | std::uint64_t{ft} << 12;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(s, i)) h = (h ^ static_cast<std::uint32_t>(x.foot[i])) * kMix;
+  h = (h ^ body_x) * kMix;
+  h = (h ^ body_y) * kMix;
+  h = (h ^ step_bits) * kMix;
+  if (landing_memo_.empty()) landing_memo_.resize(std::size_t{1} << landing_memo_bits_);
+  LandingMemo& m = landing_memo_[landing_memo_bits_ == 0 ? 0 : h >> (64 - landing_memo_bits_)];
+  bool hit = (m.flags & (kMemoUsed | kMemoFaultTolerant)) == (kMemoUsed | ft) && m.support == s && m.broken == x.broken &&
+             m.body_x == body_x && m.body_y == body_y && m.step == step_bits;
+  for (int i = 0; i < kLegs && hit; ++i) hit = !has_leg(s, i) || m.foot[i] == x.foot[i];
+  if (hit) {
+    if (!(m.flags & kMemoLanded)) return false;
+    HexState& y = out.emplace_back();
+    y.body = body;
+    y.step = step;
+    y.advance = advance_of(body);
+    y.margin = m.margin;
+    y.foot = m.foot;
+    y.support = s;
+    y.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
+    y.broken = faults_.at(y.index);
+    y.replaced = step < params_.progress_eps;
+    return true;
+  }
+  const std::size_t before = out.size();
+  const bool landed = land_uncached(x, s, body, step, 1, out, fault_tolerant);
+  m.flags = kMemoUsed | ft | (landed ? kMemoLanded : 0);
+  m.support = s;
+  m.broken = x.broken;
+  m.body_x = body_x;
+  m.body_y = body_y;
+  m.step = step_bits;
+  if (landed) {
+    m.foot = out[before].foot;
+    m.margin = out[before].margin;
+  } else {
+    for (int i = 0; i < kLegs; ++i) m.foot[i] = has_leg(s, i) ? x.foot[i] : kNoFoothold;
+  }
+  return landed;
+}
+
+bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& body, double step, int count,
+                                    std::vector<HexState>& out, bool fault_tolerant) const {
   HexState next;
   next.body = body;
   next.support = s;
@@ -46,7 +101,7 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   next.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
   next.broken = faults_.at(next.index);
   next.replaced = step < params_.progress_eps;
-  next.advance = (next.body - start_).dot(start_dir_);
+  next.advance = advance_of(next.body);
   const Vec2 back = -motion_direction(next.body);
 
   // Candidate footholds of each swing leg, best kinematic margin first.

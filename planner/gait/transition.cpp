@@ -4,12 +4,18 @@
 #include "gait/transition.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace hexplan {
 
 TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params,
-                                 const FaultSchedule& faults)
-    : robot_(robot), terrain_(terrain), params_(params), broken_(faults.at(0)), faults_(faults) {
+                                 const FaultSchedule& faults, int landing_memo_bits)
+    : robot_(robot), terrain_(terrain), params_(params), broken_(faults.at(0)), faults_(faults),
+      landing_memo_bits_(landing_memo_bits) {
+  if (landing_memo_bits < 0 || landing_memo_bits > kMaxLandingMemoBits)
+    throw std::invalid_argument("landing memo bits " + std::to_string(landing_memo_bits) + " outside [0, " +
+                                std::to_string(kMaxLandingMemoBits) + "]");
   walkable_.fill(-1);
   // The heading set of body sway: 0 first, then +-k step up to sway_max_deg (ties in the
   // heading rule keep the earlier one, so straight to the goal wins a tie).

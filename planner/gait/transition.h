@@ -103,7 +103,11 @@ public:
   // exactly AA ends there, and rounding must not decide whether it may stand.
   static constexpr double kMarginTolerance = 1e-9;
 
-  TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, const FaultSchedule& faults);
+  // land_at's memo holds 2^landing_memo_bits landings (64 bytes each; 0 to
+  // kMaxLandingMemoBits, else std::invalid_argument): by default 2^15, 2 MiB.
+  static constexpr int kDefaultLandingMemoBits = 15, kMaxLandingMemoBits = 20;
+  TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, const FaultSchedule& faults,
+                  int landing_memo_bits = kDefaultLandingMemoBits);
   // Legs broken at the start.
   TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, LegMask broken)
       : TransitionModel(robot, terrain, params, FaultSchedule::from_mask(broken)) {}
@@ -161,8 +165,8 @@ public:
   // would have: a search that tries few of a node's actions lands only those.
   void list_successors(const HexState& x, std::vector<HexState>& out) const;
   void land_listed(const HexState& x, HexState& y) const;
-  // land()'s window threshold for `leg` (m): its next landing with two or more legs to
-  // place reads only the footholds whose KM can reach it (0: the whole workspace). Set
+  // land()'s window threshold for `leg` (m): its next landing (not answered by the memo)
+  // reads first only the footholds whose KM can reach it (0: the whole workspace). Set
   // from the leg's earlier landings; it changes how much land() reads, never its result.
   double window_threshold(int leg) const { return window_km_[leg]; }
   // One step of the free fault-tolerant gait (the expert). False when no non-null
@@ -207,6 +211,21 @@ private:
     double km_bound;  // m, an upper bound on km
   };
   void kinematic_margins(const HexState& x, std::array<double, kLegs>& km) const;
+  // land_at without the memo.
+  bool land_uncached(const HexState& x, LegMask s, const Vec2& body, double step, int count, std::vector<HexState>& out,
+                     bool fault_tolerant) const;
+  // One landing of land_at with one combination asked for: all its result depends on, and
+  // the result (one cache line).
+  struct alignas(64) LandingMemo {
+    // The feet after landing (the key's support feet included); only the support feet when
+    // it did not land.
+    std::array<FootholdId, kLegs> foot;
+    std::uint64_t body_x, body_y, step;  // bit patterns of the body after the move and the step
+    double margin;                       // HexState::margin of the result
+    LegMask support, broken;             // s and x.broken
+    std::uint8_t flags = 0;              // kMemoUsed | kMemoLanded | kMemoFaultTolerant
+  };
+  static constexpr std::uint8_t kMemoUsed = 1, kMemoLanded = 2, kMemoFaultTolerant = 4;
   // KM of the ground feet along every heading (row h: heading headings_[h]), lazily.
   struct HeadingKm {
     std::array<std::array<double, kLegs>, 16> km;
@@ -300,6 +319,12 @@ private:
   // land() reads, never what it returns (see footholds.cpp).
   mutable std::array<double, kLegs> window_km_{};
   mutable std::vector<FootholdId> scratch_ids_;
+  // land_at's memo of landings, direct-mapped, 2^landing_memo_bits_ entries (allocated on
+  // first use). A search lands the same transition again and again: a rollout's first
+  // step becomes a tree node, and rollouts pass through the states of earlier ones. A hit
+  // gives the same result without the foothold search.
+  int landing_memo_bits_;
+  mutable std::vector<LandingMemo> landing_memo_;
   mutable std::vector<std::uint32_t> slot_buffer_;
   // crippled(): per mask of legs out, 1 when the working legs can walk, 0 when not, -1 not
   // yet known (check_stance runs once per mask, on first use).

@@ -486,4 +486,89 @@ TEST(FootholdWindow, LandingsThroughTheWindowAreTheWholeWalksOnADenseGrid) {
   EXPECT_GT(windowed, 200);
 }
 
+// The landing memo (land_at): a landing asked for again is answered from the memo, and it
+// must be the same landing, while each input the result depends on must tell two landings
+// apart. The memo has one entry here (0 bits), so each landing below meets the one before
+// it in the same entry. On the flat 0.05 m grid from the start state, L6 breaking at step
+// 3, the first feasible support state that moves the body, at its MS:
+TEST(LandingMemo, ARepeatedLandingIsTheSameAndEachInputItDependsOnCounts) {
+  const Robot robot;
+  const Params params = preset_params("paper");
+  const MapSpec m = test::flat_field(0.05);
+  const Terrain terrain(m, test::start_pad(robot, m));
+  FaultSchedule faults;
+  faults.step[5] = 3;
+  const TransitionModel model(robot, terrain, params, faults, /*landing_memo_bits=*/0);
+  EXPECT_THROW(TransitionModel(robot, terrain, params, faults, TransitionModel::kMaxLandingMemoBits + 1),
+               std::invalid_argument);
+  const HexState x = model.start_state();
+  std::vector<SupportOption> opts;
+  model.feasible_supports(x, opts);
+  const auto moving = std::find_if(opts.begin(), opts.end(), [](const SupportOption& o) { return o.max_step > 0.05; });
+  ASSERT_NE(moving, opts.end());
+  const SupportOption opt = *moving;
+  const auto land_one = [&](const HexState& from, bool fault_tolerant = true) {
+    std::vector<HexState> out;
+    EXPECT_TRUE(model.land(from, opt, opt.max_step, 1, out, fault_tolerant));
+    return out.empty() ? HexState{} : out[0];
+  };
+  const HexState first = land_one(x);
+  int swing_leg = -1, support_leg = -1;
+  for (int i = kLegs - 1; i >= 0; --i) (has_leg(opt.support, i) ? support_leg : swing_leg) = i;
+  ASSERT_GE(swing_leg, 0);
+  ASSERT_NE(first.foot[swing_leg], kNoFoothold);  // a free grid point in every workspace
+
+  // The same landing again (now from the memo): every field the same.
+  const HexState again = land_one(x);
+  EXPECT_TRUE(again == first);
+  EXPECT_EQ(again.margin, first.margin);
+  EXPECT_EQ(again.advance, first.advance);
+  EXPECT_EQ(again.index, 1);
+  EXPECT_EQ(again.broken, 0);  // L6 is not broken yet after one transition
+
+  // The index: from a state two transitions in, the landing is the state after 3, in
+  // which L6 is broken (FaultSchedule::at(3)); the feet are the same (nothing else differs).
+  HexState later = x;
+  later.index = 2;
+  const HexState third = land_one(later);
+  EXPECT_EQ(third.index, 3);
+  EXPECT_EQ(third.broken, leg_bit(5));
+  EXPECT_EQ(third.foot, first.foot);
+
+  // The broken legs of x: a broken swing leg is lifted for good and never lands (§7.3).
+  HexState broken = x;
+  broken.broken = leg_bit(swing_leg);
+  EXPECT_EQ(land_one(broken).foot[swing_leg], kNoFoothold);
+
+  // The feet of the support legs: one moved to the grid point nearest 0.05 m further along
+  // x (within 0.05 / sqrt 2 m of it: closer than the pad point itself) stays there after
+  // the landing (support feet do not move).
+  EXPECT_TRUE(land_one(x) == first);  // (back in the memo's entry, for the next one)
+  HexState moved = x;
+  const Vec2 p = terrain.foothold(x.foot[support_leg]) + Vec2(0.05, 0);
+  moved.foot[support_leg] = terrain.find(p, 0.05);
+  ASSERT_NE(moved.foot[support_leg], kNoFoothold);
+  ASSERT_NE(moved.foot[support_leg], x.foot[support_leg]);
+  EXPECT_EQ(land_one(moved).foot[support_leg], moved.foot[support_leg]);
+
+  // Fault tolerance: with the body 6 m to the side every workspace is off the grid (it
+  // ends at y = 2.5 m, and no foot reaches 1.5 m from the body), so without fault tolerance
+  // the landing is impossible, and with it every swing leg is held up; asked in turn.
+  const Vec2 far = x.body + Vec2(0, 6);
+  for (int i = 0; i < kLegs; ++i) {
+    std::vector<FootholdId> ids;
+    terrain.query(model.workspace(i, far), ids);
+    ASSERT_TRUE(ids.empty());
+  }
+  for (int round = 0; round < 2; ++round) {
+    std::vector<HexState> out;
+    EXPECT_FALSE(model.land_at(x, opt.support, far, 0.0, 1, out, false)) << round;
+    EXPECT_TRUE(out.empty());
+    ASSERT_TRUE(model.land_at(x, opt.support, far, 0.0, 1, out, true)) << round;
+    ASSERT_EQ(out.size(), 1u);
+    for (int i = 0; i < kLegs; ++i)
+      EXPECT_EQ(out[0].foot[i], has_leg(opt.support, i) ? x.foot[i] : kNoFoothold) << round << " leg " << i;
+  }
+}
+
 }  // namespace
