@@ -31,6 +31,28 @@ constexpr double kBoundDirections[kBoundCount][2] = {
     {-0.9238795325112867, -0.3826834323650898}, {-0.7071067811865476, -0.7071067811865476},
     {-0.3826834323650898, -0.9238795325112867}, {0, -1}, {0.3826834323650898, -0.9238795325112867},
     {0.7071067811865476, -0.7071067811865476}, {0.9238795325112867, -0.3826834323650898}};
+// The support function max_q u.q of a set of points q (relative to the COG) in the 16
+// directions at once, one packed maximum per point: SM of any polygon on those points is
+// at most its least value (least()).
+class SupportBound {
+  using Directions = Eigen::Array<double, kBoundCount, 1>;
+
+public:
+  void add(const Vec2& q) { h_ = h_.max(ux_ * q.x() + uy_ * q.y()); }
+  // The corners of the box [lo, hi]: at least the support function of any point in it.
+  void add_box(const Vec2& lo, const Vec2& hi) {
+    add(lo);
+    add(hi);
+    add(Vec2(lo.x(), hi.y()));
+    add(Vec2(hi.x(), lo.y()));
+  }
+  double least() const { return h_.minCoeff(); }
+
+private:
+  static inline const Directions ux_ = Directions::NullaryExpr([](Eigen::Index u) { return kBoundDirections[u][0]; });
+  static inline const Directions uy_ = Directions::NullaryExpr([](Eigen::Index u) { return kBoundDirections[u][1]; });
+  Directions h_ = Directions::Constant(-std::numeric_limits<double>::infinity());
+};
 }  // namespace
 
 bool TransitionModel::land(const HexState& x, const SupportOption& opt, double step, int count,
@@ -220,9 +242,17 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
   // window are walked again in whole. The threshold is a guess, moved after each landing
   // towards kWindowTarget..2 kWindowTarget footholds read (9 * 9 > 64): it changes how
   // much is read, never the result.
+  // With one leg to place (the single window) the leg reads through its window the same
+  // way, all of what it read is exact and ordered, and the search below runs over it; the
+  // result stands when the footholds not read provably cannot change it (after the search),
+  // else the leg is walked again in whole and the search repeated. Its proof bounds an
+  // unread foothold's score through its KM, so it needs w_km > 0.
   const int top_k = params_.foothold_top_k;
-  const bool try_window = leg_count(to_place) >= 2 && top_k >= 1 && top_k <= kWindowTarget;
+  const int n_place = leg_count(to_place);
+  const bool try_window = n_place >= 2 && top_k >= 1 && top_k <= kWindowTarget;
+  const bool try_single = n_place == 1 && top_k >= 1 && top_k <= kWindowTarget && params_.w_km > 0;
   LegMask windowed = 0;  // legs whose top k came through the window
+  int single = -1, single_read = 0;  // the leg read through the single window, and how many it read
   for (int i = 0; i < kLegs; ++i) {
     if (!has_leg(to_place, i)) continue;
     sectors[i] = workspace(i, next.body);
@@ -242,8 +272,24 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
       }
       floor = std::max(0.0, floor - 2 * kWindowStep);
     }
+    if (try_single && floor > 0) {
+      gather(i, floor);
+      const int read = static_cast<int>(cand.size());
+      if (read >= top_k) {
+        nominal = next.body + nominal_offset_[i];
+        for (Candidate& c : cand) c.km = sectors[i].exit_distance_inside(terrain_.foothold(c.id), back);
+        std::sort(cand.begin(), cand.end(), better);
+        if (cand[static_cast<std::size_t>(top_k - 1)].km >= floor) {
+          single = i;
+          single_read = read;
+          continue;
+        }
+      }
+      floor = std::max(0.0, floor - 2 * kWindowStep);
+    }
     const double largest = gather(i, 0.0);
-    if (try_window && floor <= 0 && cand.size() >= 2 * kWindowTarget) floor = std::max(0.0, largest - kWindowDepth);
+    if ((try_window || try_single) && floor <= 0 && cand.size() >= 2 * kWindowTarget)
+      floor = std::max(0.0, largest - kWindowDepth);
   }
   std::array<int, kLegs> swing{};
   int n_swing = 0;
@@ -270,38 +316,6 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
     for (int i = 0; i < kLegs; ++i)
       if (has_leg(to_place, i) && scratch_candidates_[i].empty()) return false;
 
-  std::array<int, kLegs> size{};
-  // ordered[k]: how many of the kept candidates of swing leg k are in their final order
-  // (the rest of the kept ones follow, unordered, and are ordered on first read: the search
-  // below usually stops after the first one or two of a long list).
-  std::array<int, kLegs> ordered{};
-  for (int k = 0; k < n_swing; ++k) {
-    auto& cand = scratch_candidates_[swing[k]];
-    nominal = next.body + nominal_offset_[swing[k]];
-    const AnnularSector& ws = sectors[swing[k]];
-    const int n = static_cast<int>(cand.size());
-    size[k] = product > kExhaustiveCombinations ? std::min(n, params_.foothold_top_k) : n;
-    if (has_leg(windowed, swing[k])) {  // its top k are first, in order (keep_best)
-      ordered[k] = size[k];
-      continue;
-    }
-    if (size[k] == n || size[k] > 16) {
-      for (Candidate& c : cand) c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
-      if (size[k] < n) {
-        std::partial_sort(cand.begin(), cand.begin() + size[k], cand.end(), better);
-        ordered[k] = size[k];
-      } else if (n <= 8) {
-        std::sort(cand.begin(), cand.end(), better);
-        ordered[k] = n;
-      }  // else ordered on first read
-      continue;
-    }
-    ordered[k] = size[k];
-    keep_best(swing[k], size[k]);
-  }
-
-  // Exhaustive search over the (kept) combinations; the best `count` distinct ones win.
-  // Ties keep the earlier combination in candidate order (higher KM for lower legs).
   struct Scored {
     double score, margin;
     std::array<int, kLegs> pick;
@@ -309,139 +323,194 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
   std::array<Scored, 8> best;
   int n_best = 0;
   count = std::clamp(count, 1, 8);
-  std::array<int, kLegs> pick{};
   std::array<Vec2, kLegs> by_leg, pts;  // ground feet after landing, by leg and in leg order
-  LegMask down = s;
   for (int i = 0; i < kLegs; ++i)
     if (has_leg(s, i)) by_leg[i] = terrain_.foothold(x.foot[i]);
-  for (int k = 0; k < n_swing; ++k) down |= leg_bit(swing[k]);
-
-  // An upper bound on SM after landing, whatever the combination: the polygon lies in the
-  // hull of the support feet and every kept candidate, and SM <= its support function
-  // max_q u.(q - COG) in any direction u. A combination whose KM term plus this bound
-  // cannot beat the kept scores is skipped without computing its polygon (exactly the same
-  // result as scoring it: the bound is padded by more than rounding).
-  double sm_bound = std::numeric_limits<double>::infinity();
-  long combinations = 1;
-  for (int k = 0; k < n_swing; ++k) combinations *= size[k];
-  if (combinations > 1) {  // a single combination needs no bound
-    // The support function of the points relative to the COG in all 16 directions at
-    // once (one packed max per point), then its least value.
-    using Support = Eigen::Array<double, kBoundCount, 1>;
-    static const Support ux = Support::NullaryExpr([](Eigen::Index u) { return kBoundDirections[u][0]; });
-    static const Support uy = Support::NullaryExpr([](Eigen::Index u) { return kBoundDirections[u][1]; });
-    Support h = Support::Constant(-std::numeric_limits<double>::infinity());
-    const auto add = [&](const Vec2& q) { h = h.max(ux * q.x() + uy * q.y()); };
-    for (int i = 0; i < kLegs; ++i)
-      if (has_leg(s, i)) add(by_leg[i] - next.body);
-    // A leg of few kept candidates adds them all; one of many adds the corners of their
-    // bounding box instead, which contains them (a support function at least as large:
-    // still an upper bound, for a fraction of the work).
-    constexpr int kBoxAbove = 4;
+  LegMask down = s;
+  int next_lift = -1;
+  // The search over the combinations, once, or twice when the single window's footholds
+  // turn out not to settle the result (below): then again over the whole walk.
+  while (true) {
+    std::array<int, kLegs> size{};
+    // ordered[k]: how many of the kept candidates of swing leg k are in their final order
+    // (the rest of the kept ones follow, unordered, and are ordered on first read: the search
+    // below usually stops after the first one or two of a long list).
+    std::array<int, kLegs> ordered{};
     for (int k = 0; k < n_swing; ++k) {
-      const auto& cand = scratch_candidates_[swing[k]];
-      if (size[k] <= kBoxAbove) {
-        for (int c = 0; c < size[k]; ++c) add(terrain_.foothold(cand[c].id) - next.body);
+      auto& cand = scratch_candidates_[swing[k]];
+      nominal = next.body + nominal_offset_[swing[k]];
+      const AnnularSector& ws = sectors[swing[k]];
+      const int n = static_cast<int>(cand.size());
+      size[k] = product > kExhaustiveCombinations ? std::min(n, params_.foothold_top_k) : n;
+      if (has_leg(windowed, swing[k]) || swing[k] == single) {  // its top k are first, in order (keep_best, sort)
+        ordered[k] = size[k];
         continue;
       }
-      Vec2 lo = terrain_.foothold(cand[0].id), hi = lo;
-      for (int c = 1; c < size[k]; ++c) {
-        const Vec2& p = terrain_.foothold(cand[c].id);
-        lo = lo.cwiseMin(p);
-        hi = hi.cwiseMax(p);
+      if (size[k] == n || size[k] > 16) {
+        for (Candidate& c : cand) c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
+        if (size[k] < n) {
+          std::partial_sort(cand.begin(), cand.begin() + size[k], cand.end(), better);
+          ordered[k] = size[k];
+        } else if (n <= 8) {
+          std::sort(cand.begin(), cand.end(), better);
+          ordered[k] = n;
+        }  // else ordered on first read
+        continue;
       }
-      lo -= next.body;
-      hi -= next.body;
-      add(lo);
-      add(hi);
-      add(Vec2(lo.x(), hi.y()));
-      add(Vec2(hi.x(), lo.y()));
+      ordered[k] = size[k];
+      keep_best(swing[k], size[k]);
     }
-    sm_bound = h.minCoeff();
-    sm_bound += 1e-9;
-  }
-  // With sway (the extended model, docs/model.md §6.3/§7.2) and four or five feet on the
-  // ground after landing, the margin term is taken in the polygon that will carry the COG
-  // when the next leg lifts: the feet on the ground after landing without R, the support leg of least KM along MD at the new pose (a broken leg
-  // still on the ground first: it lifts at the first chance, §7.3). The recorded margin is
-  // still SM over every foot on the ground.
-  int next_lift = -1;
-  if (headings_.size() > 1 && leg_count(down) > 3 && leg_count(down) < kLegs) {
-    double least = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < kLegs; ++i) {
-      if (!has_leg(s, i)) continue;
-      const double km = has_leg(x.broken, i) ? -1.0 : workspace(i, next.body).exit_distance(by_leg[i], back);
-      if (km < least) {
-        least = km;
-        next_lift = i;
-      }
-    }
-  }
-  while (true) {
-    bool distinct = true;
-    double km_sum = 0;
-    for (int k = 0; k < n_swing; ++k)
-      if (pick[k] >= ordered[k]) {  // order the next stretch of leg k's kept candidates
-        auto& cand = scratch_candidates_[swing[k]];
-        nominal = next.body + nominal_offset_[swing[k]];
-        const int upto = std::min(size[k], std::max(pick[k] + 1, 2 * ordered[k] + 4));
-        std::partial_sort(cand.begin() + ordered[k], cand.begin() + upto, cand.begin() + size[k], better);
-        ordered[k] = upto;
-      }
-    for (int k = 0; k < n_swing; ++k) {
-      const Candidate& c = scratch_candidates_[swing[k]][pick[k]];
-      for (int j = 0; j < k; ++j) distinct = distinct && scratch_candidates_[swing[j]][pick[j]].id != c.id;
-      km_sum += c.km;
-    }
-    const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
-    const bool hopeless = n_best == count && params_.w_km * mean_km + params_.w_sm * sm_bound <= best[count - 1].score;
-    if (hopeless && params_.w_km >= 0) {
-      // Candidates come in non-increasing KM, and rounding is monotone, so every later
-      // combination that agrees with this one before its last nonzero pick t (and has any
-      // picks after t, all of which now stand at 0) has a KM sum <= this one's: hopeless
-      // too, against scores that only grow. Skip them: the same result, fewer polygons.
-      int t = n_swing - 1;
-      while (t > 0 && pick[t] == 0) --t;
-      if (t <= 0 && pick[0] == 0) break;  // every combination left is hopeless
-      for (int k = std::max(t, 0); k < n_swing; ++k) pick[k] = size[k] - 1;
-    } else if (distinct) {
-      for (int k = 0; k < n_swing; ++k) by_leg[swing[k]] = terrain_.foothold(scratch_candidates_[swing[k]][pick[k]].id);
-      int n = 0;
+
+    // Exhaustive search over the (kept) combinations; the best `count` distinct ones win.
+    // Ties keep the earlier combination in candidate order (higher KM for lower legs).
+    n_best = 0;
+    std::array<int, kLegs> pick{};
+    down = s;
+    for (int k = 0; k < n_swing; ++k) down |= leg_bit(swing[k]);
+
+    // An upper bound on SM after landing, whatever the combination: the polygon lies in the
+    // hull of the support feet and every kept candidate, and SM <= its support function
+    // max_q u.(q - COG) in any direction u. A combination whose KM term plus this bound
+    // cannot beat the kept scores is skipped without computing its polygon (exactly the same
+    // result as scoring it: the bound is padded by more than rounding).
+    double sm_bound = std::numeric_limits<double>::infinity();
+    long combinations = 1;
+    for (int k = 0; k < n_swing; ++k) combinations *= size[k];
+    if (combinations > 1) {  // a single combination needs no bound
+      SupportBound h;
       for (int i = 0; i < kLegs; ++i)
-        if (has_leg(down, i)) pts[n++] = by_leg[i];
-      // The COG is inside the support polygon (SM_s >= BM_min at the new pose), so with the
-      // feet in leg order around it the star-shaped pass applies.
-      double sm, sm_score;
-      if (next_lift < 0) {
-        sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body) : hull_margin(pts.data(), n, next.body);
-        sm_score = sm;
-      } else {  // the margin over every foot is computed for the winners only (below)
-        std::array<Vec2, kLegs> rest;
-        int m = 0;
+        if (has_leg(s, i)) h.add(by_leg[i] - next.body);
+      // A leg of few kept candidates adds them all; one of many adds the corners of their
+      // bounding box instead, which contains them (a support function at least as large:
+      // still an upper bound, for a fraction of the work).
+      constexpr int kBoxAbove = 4;
+      for (int k = 0; k < n_swing; ++k) {
+        const auto& cand = scratch_candidates_[swing[k]];
+        if (size[k] <= kBoxAbove) {
+          for (int c = 0; c < size[k]; ++c) h.add(terrain_.foothold(cand[c].id) - next.body);
+          continue;
+        }
+        Vec2 lo = terrain_.foothold(cand[0].id), hi = lo;
+        for (int c = 1; c < size[k]; ++c) {
+          const Vec2& p = terrain_.foothold(cand[c].id);
+          lo = lo.cwiseMin(p);
+          hi = hi.cwiseMax(p);
+        }
+        h.add_box(lo - next.body, hi - next.body);
+      }
+      sm_bound = h.least() + 1e-9;
+    }
+    // With sway (the extended model, docs/model.md §6.3/§7.2) and four or five feet on the
+    // ground after landing, the margin term is taken in the polygon that will carry the COG
+    // when the next leg lifts: the feet on the ground after landing without R, the support leg of least KM along MD at the new pose (a broken leg
+    // still on the ground first: it lifts at the first chance, §7.3). The recorded margin is
+    // still SM over every foot on the ground.
+    next_lift = -1;
+    if (headings_.size() > 1 && leg_count(down) > 3 && leg_count(down) < kLegs) {
+      double least = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < kLegs; ++i) {
+        if (!has_leg(s, i)) continue;
+        const double km = has_leg(x.broken, i) ? -1.0 : workspace(i, next.body).exit_distance(by_leg[i], back);
+        if (km < least) {
+          least = km;
+          next_lift = i;
+        }
+      }
+    }
+    while (true) {
+      bool distinct = true;
+      double km_sum = 0;
+      for (int k = 0; k < n_swing; ++k)
+        if (pick[k] >= ordered[k]) {  // order the next stretch of leg k's kept candidates
+          auto& cand = scratch_candidates_[swing[k]];
+          nominal = next.body + nominal_offset_[swing[k]];
+          const int upto = std::min(size[k], std::max(pick[k] + 1, 2 * ordered[k] + 4));
+          std::partial_sort(cand.begin() + ordered[k], cand.begin() + upto, cand.begin() + size[k], better);
+          ordered[k] = upto;
+        }
+      for (int k = 0; k < n_swing; ++k) {
+        const Candidate& c = scratch_candidates_[swing[k]][pick[k]];
+        for (int j = 0; j < k; ++j) distinct = distinct && scratch_candidates_[swing[j]][pick[j]].id != c.id;
+        km_sum += c.km;
+      }
+      const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
+      const bool hopeless = n_best == count && params_.w_km * mean_km + params_.w_sm * sm_bound <= best[count - 1].score;
+      if (hopeless && params_.w_km >= 0) {
+        // Candidates come in non-increasing KM, and rounding is monotone, so every later
+        // combination that agrees with this one before its last nonzero pick t (and has any
+        // picks after t, all of which now stand at 0) has a KM sum <= this one's: hopeless
+        // too, against scores that only grow. Skip them: the same result, fewer polygons.
+        int t = n_swing - 1;
+        while (t > 0 && pick[t] == 0) --t;
+        if (t <= 0 && pick[0] == 0) break;  // every combination left is hopeless
+        for (int k = std::max(t, 0); k < n_swing; ++k) pick[k] = size[k] - 1;
+      } else if (distinct) {
+        for (int k = 0; k < n_swing; ++k) by_leg[swing[k]] = terrain_.foothold(scratch_candidates_[swing[k]][pick[k]].id);
+        int n = 0;
         for (int i = 0; i < kLegs; ++i)
-          if (has_leg(down, i) && i != next_lift) rest[m++] = by_leg[i];
-        sm_score = hull_margin(rest.data(), m, next.body);
-        sm = sm_score;
+          if (has_leg(down, i)) pts[n++] = by_leg[i];
+        // The COG is inside the support polygon (SM_s >= BM_min at the new pose), so with the
+        // feet in leg order around it the star-shaped pass applies.
+        double sm, sm_score;
+        if (next_lift < 0) {
+          sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body) : hull_margin(pts.data(), n, next.body);
+          sm_score = sm;
+        } else {  // the margin over every foot is computed for the winners only (below)
+          std::array<Vec2, kLegs> rest;
+          int m = 0;
+          for (int i = 0; i < kLegs; ++i)
+            if (has_leg(down, i) && i != next_lift) rest[m++] = by_leg[i];
+          sm_score = hull_margin(rest.data(), m, next.body);
+          sm = sm_score;
+        }
+        // A landing after which R cannot be lifted (SM' < BM_min) ranks after every one after
+        // which it can (the penalty only lowers a score, so the bound above still holds).
+        const double keeps_lift = next_lift < 0 || sm_score >= params_.bm_min - kMarginTolerance ? 0.0 : -kNoNextLift;
+        const double score = keeps_lift + params_.w_km * mean_km + params_.w_sm * sm_score;
+        // Insert into the sorted top list (strictly better moves ahead).
+        int pos = n_best;
+        while (pos > 0 && score > best[pos - 1].score) --pos;
+        if (pos < count) {
+          for (int j = std::min(n_best, count - 1); j > pos; --j) best[j] = best[j - 1];
+          best[pos] = {score, sm, pick};
+          n_best = std::min(n_best + 1, count);
+        }
       }
-      // A landing after which R cannot be lifted (SM' < BM_min) ranks after every one after
-      // which it can (the penalty only lowers a score, so the bound above still holds).
-      const double keeps_lift = next_lift < 0 || sm_score >= params_.bm_min - kMarginTolerance ? 0.0 : -kNoNextLift;
-      const double score = keeps_lift + params_.w_km * mean_km + params_.w_sm * sm_score;
-      // Insert into the sorted top list (strictly better moves ahead).
-      int pos = n_best;
-      while (pos > 0 && score > best[pos - 1].score) --pos;
-      if (pos < count) {
-        for (int j = std::min(n_best, count - 1); j > pos; --j) best[j] = best[j - 1];
-        best[pos] = {score, sm, pick};
-        n_best = std::min(n_best + 1, count);
+      int k = 0;  // next combination (mixed radix: the last swing leg changes fastest)
+      for (k = n_swing - 1; k >= 0; --k) {
+        if (++pick[k] < size[k]) break;
+        pick[k] = 0;
       }
+      if (k < 0) break;
     }
-    int k = 0;  // next combination (mixed radix: the last swing leg changes fastest)
-    for (k = n_swing - 1; k >= 0; --k) {
-      if (++pick[k] < size[k]) break;
-      pick[k] = 0;
+    if (single < 0) break;
+    // The single window read the footholds whose KM bound reaches the threshold f, and its
+    // top k (by KM) are among them. The result is the whole walk's when (a) each winner is
+    // among those top k (the top-k rule, if it applies, chooses among them) and (b) no
+    // foothold left unread can enter the winners: its KM < f and its SM is at most the
+    // support function bound over the support feet and the corners of the sector's box,
+    // so its score <= w_km f + w_sm bound (rounding is monotone), which must be below the
+    // last winner's (ties keep the earlier combination, and an unread one may come first).
+    double& floor = window_km_[single];
+    bool settled = n_best == count;
+    for (int j = 0; j < n_best; ++j) settled = settled && best[j].pick[0] < top_k;
+    if (settled) {
+      SupportBound h;
+      for (int i = 0; i < kLegs; ++i)
+        if (has_leg(s, i)) h.add(by_leg[i] - next.body);
+      const auto [lo, hi] = sectors[single].bounds();
+      h.add_box(lo - next.body, hi - next.body);
+      settled = params_.w_km * floor + params_.w_sm * (h.least() + 1e-9) < best[count - 1].score;
     }
-    if (k < 0) break;
+    if (settled) {
+      if (single_read > 2 * kWindowTarget) floor += kWindowStep;
+      if (single_read < kWindowTarget) floor = std::max(0.0, floor - kWindowStep);
+      break;
+    }
+    floor = std::max(0.0, floor - 2 * kWindowStep);
+    gather(single, 0.0);
+    single = -1;
+    count_swing_legs();
   }
   if (n_best == 0) return false;  // swing legs compete for the same single footholds
   for (int j = 0; j < n_best; ++j) {

@@ -422,19 +422,35 @@ TEST(FootholdPruning, LandGivesTheBruteForceResultOnRandomFields) {
   EXPECT_GT(multi, 100);  // the count > 1 ranking is exercised
 }
 
-// The window walk (footholds.cpp): with two or more legs to place, a leg reads only the
-// footholds whose KM can reach its threshold, and the landing must still be the one the
-// rules give over the whole workspace. A 0.05 m grid (about 200 footholds per workspace)
-// with a hole band the left legs cross (so that some windows come up short and the legs
-// are walked again in whole), both presets: every landing of a random walk, each feasible
-// support state and step, compared with the literal scan of brute_land; at least 200 of
-// them go through the window (every leg to place has a threshold when land() is called).
+// The window walk (footholds.cpp): a leg reads only the footholds whose KM can reach its
+// threshold, and the landing must still be the one the rules give over the whole workspace.
+// With two or more legs to place the window's top k must settle the top-k rule; with one
+// (the single window) the footholds not read must be unable to win. A 0.05 m grid (about
+// 200 footholds per workspace) with a hole band the left legs cross (so that some windows
+// come up short and the legs are walked again in whole), under both presets, and under the
+// paper's with the score almost all SM (w_km 0.05, w_sm 5), where the footholds of best KM
+// often do not win and the single window must give way to the whole walk: on that grid
+// (above 64 footholds per workspace: the top-k rule) and on a 0.1 m one (about 50: every
+// foothold may win, so an unread one must be proven worse). Every
+// landing of a random walk, each feasible support state and step, is compared with the
+// literal scan of brute_land; at least 200 of each kind go through the window (every leg
+// to place has a threshold when land() is called).
 TEST(FootholdWindow, LandingsThroughTheWindowAreTheWholeWalksOnADenseGrid) {
   const Robot robot;
-  long compared = 0, windowed = 0;
-  for (const char* preset : {"paper", "extended"}) {
-    const Params params = preset_params(preset);
-    MapSpec m = test::flat_field(0.05);
+  long compared = 0, windowed = 0, single_windowed = 0;
+  Params sm_weighted = preset_params("paper");
+  sm_weighted.w_km = 0.05;
+  sm_weighted.w_sm = 5;
+  struct Case {
+    const char* name;
+    Params params;
+    double resolution;  // m, of the grid
+  };
+  for (const auto& [name, params, resolution] : {Case{"paper", preset_params("paper"), 0.05},
+                                                 Case{"extended", preset_params("extended"), 0.05},
+                                                 Case{"sm-weighted", sm_weighted, 0.05},
+                                                 Case{"sm-weighted sparse", sm_weighted, 0.1}}) {
+    MapSpec m = test::flat_field(resolution);
     Shape band;
     band.min = Vec2(1.0, 0.5);
     band.max = Vec2(1.6, 2.5);
@@ -448,7 +464,7 @@ TEST(FootholdWindow, LandingsThroughTheWindowAreTheWholeWalksOnADenseGrid) {
       model.feasible_supports(x, opts);
       for (const SupportOption& opt : opts) {
         const LegMask to_place = static_cast<LegMask>(kAllLegs & ~opt.support & ~x.broken);
-        if (leg_count(to_place) < 2) continue;
+        if (leg_count(to_place) < 1) continue;
         std::array<double, 3> steps;
         const int n_steps = TransitionModel::step_options(opt.max_step, steps);
         for (int j = 0; j < n_steps; ++j) {
@@ -461,7 +477,7 @@ TEST(FootholdWindow, LandingsThroughTheWindowAreTheWholeWalksOnADenseGrid) {
           // either way) from a landing that must be the same.
           const std::vector<Scored> want =
               brute_land(robot, terrain, params, x, opt, steps[j], 2, nullptr, model.headings().size() > 1);
-          const std::string where = std::string(preset) + " walk " + std::to_string(walk) + " s " +
+          const std::string where = std::string(name) + " walk " + std::to_string(walk) + " s " +
                                     support_state_string(opt.support) + " step " + std::to_string(j);
           ASSERT_EQ(ok, !want.empty()) << where;
           ASSERT_EQ(out.size(), want.empty() ? 0u : 1u) << where;
@@ -474,7 +490,7 @@ TEST(FootholdWindow, LandingsThroughTheWindowAreTheWholeWalksOnADenseGrid) {
             }
           }
           ++compared;
-          windowed += through_window;
+          (leg_count(to_place) >= 2 ? windowed : single_windowed) += through_window;
         }
       }
       HexState next;
@@ -482,8 +498,9 @@ TEST(FootholdWindow, LandingsThroughTheWindowAreTheWholeWalksOnADenseGrid) {
       x = next;
     }
   }
-  EXPECT_GT(compared, 400);
+  EXPECT_GT(compared, 600);
   EXPECT_GT(windowed, 200);
+  EXPECT_GT(single_windowed, 200);
 }
 
 // The landing memo (land_at): a landing asked for again is answered from the memo, and it
