@@ -60,6 +60,19 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   return land_at(x, opt.support, x.body + step * opt.dir, step, count, out, fault_tolerant);
 }
 
+std::size_t TransitionModel::memo_slot(LegMask s, LegMask broken, std::uint8_t fault_tolerant,
+                                       const std::array<FootholdId, kLegs>& foot, std::uint64_t body_x, std::uint64_t body_y,
+                                       std::uint64_t step) const {
+  constexpr std::uint64_t kMix = 0x9E3779B97F4A7C15ull;
+  std::uint64_t h = s | std::uint64_t{broken} << 6 | std::uint64_t{fault_tolerant} << 12;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(s, i)) h = (h ^ static_cast<std::uint32_t>(foot[i])) * kMix;
+  h = (h ^ body_x) * kMix;
+  h = (h ^ body_y) * kMix;
+  h = (h ^ step) * kMix;
+  return memo_bits_now_ == 0 ? 0 : static_cast<std::size_t>(h >> (64 - memo_bits_now_));
+}
+
 bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, double step, int count,
                               std::vector<HexState>& out, bool fault_tolerant) const {
   if (count != 1) return land_uncached(x, s, body, step, count, out, fault_tolerant);
@@ -70,16 +83,21 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   std::memcpy(&body_x, &body.x(), 8);
   std::memcpy(&body_y, &body.y(), 8);
   std::memcpy(&step_bits, &step, 8);
-  constexpr std::uint64_t kMix = 0x9E3779B97F4A7C15ull;
   const std::uint8_t ft = fault_tolerant ? kMemoFaultTolerant : 0;
-  std::uint64_t h = s | std::uint64_t{x.broken} << 6 | std::uint64_t{ft} << 12;
-  for (int i = 0; i < kLegs; ++i)
-    if (has_leg(s, i)) h = (h ^ static_cast<std::uint32_t>(x.foot[i])) * kMix;
-  h = (h ^ body_x) * kMix;
-  h = (h ^ body_y) * kMix;
-  h = (h ^ step_bits) * kMix;
-  if (landing_memo_.empty()) landing_memo_.resize(std::size_t{1} << landing_memo_bits_);
-  LandingMemo& m = landing_memo_[landing_memo_bits_ == 0 ? 0 : h >> (64 - landing_memo_bits_)];
+  // The memo starts small (a run of a few steps pays nothing for it) and doubles, keeping
+  // its entries, each time it has missed as many landings as it holds, up to its limit.
+  if (landing_memo_.empty()) {
+    memo_bits_now_ = std::min(landing_memo_bits_, kLandingMemoStartBits);
+    landing_memo_.resize(std::size_t{1} << memo_bits_now_);
+  } else if (memo_misses_ >= landing_memo_.size() && memo_bits_now_ < landing_memo_bits_) {
+    std::vector<LandingMemo> old(std::size_t{1} << ++memo_bits_now_);
+    old.swap(landing_memo_);
+    for (const LandingMemo& e : old)
+      if (e.flags & kMemoUsed)
+        landing_memo_[memo_slot(e.support, e.broken, e.flags & kMemoFaultTolerant, e.foot, e.body_x, e.body_y, e.step)] = e;
+    memo_misses_ = 0;
+  }
+  LandingMemo& m = landing_memo_[memo_slot(s, x.broken, ft, x.foot, body_x, body_y, step_bits)];
   bool hit = (m.flags & (kMemoUsed | kMemoFaultTolerant)) == (kMemoUsed | ft) && m.support == s && m.broken == x.broken &&
              m.body_x == body_x && m.body_y == body_y && m.step == step_bits;
   for (int i = 0; i < kLegs && hit; ++i) hit = !has_leg(s, i) || m.foot[i] == x.foot[i];
@@ -99,6 +117,7 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   }
   const std::size_t before = out.size();
   const bool landed = land_uncached(x, s, body, step, 1, out, fault_tolerant);
+  ++memo_misses_;
   m.flags = kMemoUsed | ft | (landed ? kMemoLanded : 0);
   m.support = s;
   m.broken = x.broken;

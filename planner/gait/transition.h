@@ -103,8 +103,9 @@ public:
   // exactly AA ends there, and rounding must not decide whether it may stand.
   static constexpr double kMarginTolerance = 1e-9;
 
-  // land_at's memo holds 2^landing_memo_bits landings (64 bytes each; 0 to
-  // kMaxLandingMemoBits, else std::invalid_argument): by default 2^15, 2 MiB.
+  // land_at's memo holds up to 2^landing_memo_bits landings (64 bytes each; 0 to
+  // kMaxLandingMemoBits, else std::invalid_argument): by default 2^15, 2 MiB. It starts
+  // at 2^8 (16 KiB) and grows with the landings it misses.
   static constexpr int kDefaultLandingMemoBits = 15, kMaxLandingMemoBits = 20;
   TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, const FaultSchedule& faults,
                   int landing_memo_bits = kDefaultLandingMemoBits);
@@ -319,12 +320,17 @@ private:
   // land() reads, never what it returns (see footholds.cpp).
   mutable std::array<double, kLegs> window_km_{};
   mutable std::vector<FootholdId> scratch_ids_;
-  // land_at's memo of landings, direct-mapped, 2^landing_memo_bits_ entries (allocated on
-  // first use). A search lands the same transition again and again: a rollout's first
+  // land_at's memo of landings, direct-mapped, up to 2^landing_memo_bits_ entries. A search lands the same transition again and again: a rollout's first
   // step becomes a tree node, and rollouts pass through the states of earlier ones. A hit
   // gives the same result without the foothold search.
-  int landing_memo_bits_;
+  static constexpr int kLandingMemoStartBits = 8;
+  int landing_memo_bits_;              // the limit
+  mutable int memo_bits_now_ = 0;      // the size now (landing_memo_ has 2^memo_bits_now_ entries)
+  mutable std::size_t memo_misses_ = 0;  // landings missed since the last growth
   mutable std::vector<LandingMemo> landing_memo_;
+  // The entry of a landing's key in the memo as it is now.
+  std::size_t memo_slot(LegMask s, LegMask broken, std::uint8_t fault_tolerant, const std::array<FootholdId, kLegs>& foot,
+                        std::uint64_t body_x, std::uint64_t body_y, std::uint64_t step) const;
   mutable std::vector<std::uint32_t> slot_buffer_;
   // crippled(): per mask of legs out, 1 when the working legs can walk, 0 when not, -1 not
   // yet known (check_stance runs once per mask, on first use).
