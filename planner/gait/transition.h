@@ -105,7 +105,7 @@ public:
 
   // land_at's memo holds up to 2^landing_memo_bits landings (64 bytes each; 0 to
   // kMaxLandingMemoBits, else std::invalid_argument): by default 2^15, 2 MiB. It starts
-  // at 2^8 (16 KiB) and grows with the landings it misses.
+  // at 2^4 (1 KiB) and grows with the landings it misses.
   static constexpr int kDefaultLandingMemoBits = 15, kMaxLandingMemoBits = 20;
   TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, const FaultSchedule& faults,
                   int landing_memo_bits = kDefaultLandingMemoBits);
@@ -323,7 +323,7 @@ private:
   // land_at's memo of landings, direct-mapped, up to 2^landing_memo_bits_ entries. A search lands the same transition again and again: a rollout's first
   // step becomes a tree node, and rollouts pass through the states of earlier ones. A hit
   // gives the same result without the foothold search.
-  static constexpr int kLandingMemoStartBits = 8;
+  static constexpr int kLandingMemoStartBits = 4;
   int landing_memo_bits_;              // the limit
   mutable int memo_bits_now_ = 0;      // the size now (landing_memo_ has 2^memo_bits_now_ entries)
   mutable std::size_t memo_misses_ = 0;  // landings missed since the last growth
