@@ -320,9 +320,10 @@ private:
   // land() reads, never what it returns (see footholds.cpp).
   mutable std::array<double, kLegs> window_km_{};
   mutable std::vector<FootholdId> scratch_ids_;
-  // land_at's memo of landings, direct-mapped, up to 2^landing_memo_bits_ entries. A search lands the same transition again and again: a rollout's first
-  // step becomes a tree node, and rollouts pass through the states of earlier ones. A hit
-  // gives the same result without the foothold search.
+  // land_at's memo of landings, direct-mapped, up to 2^landing_memo_bits_ entries. A
+  // search lands the same transition again and again: a rollout's first step becomes a
+  // tree node, and rollouts pass through the states of earlier ones. A hit gives the same
+  // result without the foothold search.
   static constexpr int kLandingMemoStartBits = 4;
   int landing_memo_bits_;              // the limit
   mutable int memo_bits_now_ = 0;      // the size now (landing_memo_ has 2^memo_bits_now_ entries)
