@@ -272,6 +272,13 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
   const bool try_single = n_place == 1 && top_k >= 1 && top_k <= kWindowTarget && params_.w_km > 0;
   LegMask windowed = 0;  // legs whose top k came through the window
   int single = -1, single_read = 0;  // the leg read through the single window, and how many it read
+  // The threshold's moves: after a window that stood, towards kWindowTarget..2 kWindowTarget
+  // footholds read; after one that did not, two steps down.
+  const auto window_stood = [](double& floor, int read) {
+    if (read > 2 * kWindowTarget) floor += kWindowStep;
+    if (read < kWindowTarget) floor = std::max(0.0, floor - kWindowStep);
+  };
+  const auto window_fell = [](double& floor) { floor = std::max(0.0, floor - 2 * kWindowStep); };
   for (int i = 0; i < kLegs; ++i) {
     if (!has_leg(to_place, i)) continue;
     sectors[i] = workspace(i, next.body);
@@ -284,12 +291,11 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
         keep_best(i, top_k);
         if (cand[static_cast<std::size_t>(top_k - 1)].km >= floor) {
           windowed |= leg_bit(i);
-          if (read > 2 * kWindowTarget) floor += kWindowStep;
-          if (read < kWindowTarget) floor = std::max(0.0, floor - kWindowStep);
+          window_stood(floor, read);
           continue;
         }
       }
-      floor = std::max(0.0, floor - 2 * kWindowStep);
+      window_fell(floor);
     }
     if (try_single && floor > 0) {
       gather(i, floor);
@@ -304,7 +310,7 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
           continue;
         }
       }
-      floor = std::max(0.0, floor - 2 * kWindowStep);
+      window_fell(floor);
     }
     const double largest = gather(i, 0.0);
     if ((try_window || try_single) && floor <= 0 && cand.size() >= 2 * kWindowTarget)
@@ -347,6 +353,10 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
     if (has_leg(s, i)) by_leg[i] = terrain_.foothold(x.foot[i]);
   LegMask down = s;
   int next_lift = -1;
+  // The support feet's part of both SM bounds below (they stay where they are).
+  SupportBound support_feet;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(s, i)) support_feet.add(by_leg[i] - next.body);
   // The search over the combinations, once, or twice when the single window's footholds
   // turn out not to settle the result (below): then again over the whole walk.
   while (true) {
@@ -396,9 +406,7 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
     long combinations = 1;
     for (int k = 0; k < n_swing; ++k) combinations *= size[k];
     if (combinations > 1) {  // a single combination needs no bound
-      SupportBound h;
-      for (int i = 0; i < kLegs; ++i)
-        if (has_leg(s, i)) h.add(by_leg[i] - next.body);
+      SupportBound h = support_feet;
       // A leg of few kept candidates adds them all; one of many adds the corners of their
       // bounding box instead, which contains them (a support function at least as large:
       // still an upper bound, for a fraction of the work).
@@ -514,19 +522,16 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
     bool settled = n_best == count;
     for (int j = 0; j < n_best; ++j) settled = settled && best[j].pick[0] < top_k;
     if (settled) {
-      SupportBound h;
-      for (int i = 0; i < kLegs; ++i)
-        if (has_leg(s, i)) h.add(by_leg[i] - next.body);
+      SupportBound h = support_feet;
       const auto [lo, hi] = sectors[single].bounds();
       h.add_box(lo - next.body, hi - next.body);
       settled = params_.w_km * floor + params_.w_sm * (h.least() + 1e-9) < best[count - 1].score;
     }
     if (settled) {
-      if (single_read > 2 * kWindowTarget) floor += kWindowStep;
-      if (single_read < kWindowTarget) floor = std::max(0.0, floor - kWindowStep);
+      window_stood(floor, single_read);
       break;
     }
-    floor = std::max(0.0, floor - 2 * kWindowStep);
+    window_fell(floor);
     gather(single, 0.0);
     single = -1;
     count_swing_legs();
