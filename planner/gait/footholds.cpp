@@ -60,17 +60,16 @@ bool TransitionModel::land(const HexState& x, const SupportOption& opt, double s
   return land_at(x, opt.support, x.body + step * opt.dir, step, count, out, fault_tolerant);
 }
 
-std::size_t TransitionModel::memo_slot(LegMask s, LegMask broken, std::uint8_t fault_tolerant,
-                                       const std::array<FootholdId, kLegs>& foot, std::uint64_t body_x, std::uint64_t body_y,
-                                       std::uint64_t step) const {
+std::uint64_t TransitionModel::memo_hash(LegMask s, LegMask broken, std::uint8_t fault_tolerant,
+                                        const std::array<FootholdId, kLegs>& foot, std::uint64_t body_x,
+                                        std::uint64_t body_y, std::uint64_t step) {
   constexpr std::uint64_t kMix = 0x9E3779B97F4A7C15ull;
   std::uint64_t h = s | std::uint64_t{broken} << 6 | std::uint64_t{fault_tolerant} << 12;
   for (int i = 0; i < kLegs; ++i)
     if (has_leg(s, i)) h = (h ^ static_cast<std::uint32_t>(foot[i])) * kMix;
   h = (h ^ body_x) * kMix;
   h = (h ^ body_y) * kMix;
-  h = (h ^ step) * kMix;
-  return memo_bits_now_ == 0 ? 0 : static_cast<std::size_t>(h >> (64 - memo_bits_now_));
+  return (h ^ step) * kMix;
 }
 
 bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, double step, int count,
@@ -89,17 +88,26 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   if (landing_memo_.empty()) {
     memo_bits_now_ = std::min(landing_memo_bits_, kLandingMemoStartBits);
     landing_memo_.resize(std::size_t{1} << memo_bits_now_);
+    memo_tags_.resize(landing_memo_.size());
   } else if (memo_misses_ >= landing_memo_.size() && memo_bits_now_ < landing_memo_bits_) {
     std::vector<LandingMemo> old(std::size_t{1} << ++memo_bits_now_);
     old.swap(landing_memo_);
+    memo_tags_.assign(landing_memo_.size(), 0);
     for (const LandingMemo& e : old)
-      if (e.flags & kMemoUsed)
-        landing_memo_[memo_slot(e.support, e.broken, e.flags & kMemoFaultTolerant, e.foot, e.body_x, e.body_y, e.step)] = e;
+      if (e.flags & kMemoUsed) {
+        const std::uint64_t h = memo_hash(e.support, e.broken, e.flags & kMemoFaultTolerant, e.foot, e.body_x, e.body_y, e.step);
+        landing_memo_[memo_slot(h)] = e;
+        memo_tags_[memo_slot(h)] = memo_tag(h);
+      }
     memo_misses_ = 0;
   }
-  LandingMemo& m = landing_memo_[memo_slot(s, x.broken, ft, x.foot, body_x, body_y, step_bits)];
-  bool hit = (m.flags & (kMemoUsed | kMemoFaultTolerant)) == (kMemoUsed | ft) && m.support == s && m.broken == x.broken &&
-             m.body_x == body_x && m.body_y == body_y && m.step == step_bits;
+  const std::uint64_t hash = memo_hash(s, x.broken, ft, x.foot, body_x, body_y, step_bits);
+  const std::size_t slot = memo_slot(hash);
+  const std::uint16_t tag = memo_tag(hash);
+  LandingMemo& m = landing_memo_[slot];
+  // (&&: the entry is not read when the tags differ.)
+  bool hit = memo_tags_[slot] == tag && (m.flags & (kMemoUsed | kMemoFaultTolerant)) == (kMemoUsed | ft) &&
+             m.support == s && m.broken == x.broken && m.body_x == body_x && m.body_y == body_y && m.step == step_bits;
   for (int i = 0; i < kLegs && hit; ++i) hit = !has_leg(s, i) || m.foot[i] == x.foot[i];
   if (hit) {
     if (!(m.flags & kMemoLanded)) return false;
@@ -118,6 +126,7 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   const std::size_t before = out.size();
   const bool landed = land_uncached(x, s, body, step, 1, out, fault_tolerant);
   ++memo_misses_;
+  memo_tags_[slot] = tag;
   m.flags = kMemoUsed | ft | (landed ? kMemoLanded : 0);
   m.support = s;
   m.broken = x.broken;

@@ -329,9 +329,19 @@ private:
   mutable int memo_bits_now_ = 0;      // the size now (landing_memo_ has 2^memo_bits_now_ entries)
   mutable std::size_t memo_misses_ = 0;  // landings missed since the last growth
   mutable std::vector<LandingMemo> landing_memo_;
-  // The entry of a landing's key in the memo as it is now.
-  std::size_t memo_slot(LegMask s, LegMask broken, std::uint8_t fault_tolerant, const std::array<FootholdId, kLegs>& foot,
-                        std::uint64_t body_x, std::uint64_t body_y, std::uint64_t step) const;
+  // Beside each entry, 16 bits of its key's hash (the bits just below those of its slot):
+  // a look-up whose tag differs is a miss without reading the entry, whose cache line is
+  // seldom in cache (2 MiB of entries against 64 KiB of tags). The key is still compared
+  // in full when the tags agree.
+  mutable std::vector<std::uint16_t> memo_tags_;
+  // The hash of a landing's key: its top memo_bits_now_ bits are the slot, the next 16 the tag.
+  static std::uint64_t memo_hash(LegMask s, LegMask broken, std::uint8_t fault_tolerant,
+                                 const std::array<FootholdId, kLegs>& foot, std::uint64_t body_x, std::uint64_t body_y,
+                                 std::uint64_t step);
+  std::size_t memo_slot(std::uint64_t hash) const {
+    return memo_bits_now_ == 0 ? 0 : static_cast<std::size_t>(hash >> (64 - memo_bits_now_));
+  }
+  std::uint16_t memo_tag(std::uint64_t hash) const { return static_cast<std::uint16_t>(hash >> (48 - memo_bits_now_)); }
   mutable std::vector<std::uint32_t> slot_buffer_;
   // crippled(): per mask of legs out, 1 when the working legs can walk, 0 when not, -1 not
   // yet known (check_stance runs once per mask, on first use).
