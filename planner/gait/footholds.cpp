@@ -53,6 +53,19 @@ private:
   static inline const Directions uy_ = Directions::NullaryExpr([](Eigen::Index u) { return kBoundDirections[u][1]; });
   Directions h_ = Directions::Constant(-std::numeric_limits<double>::infinity());
 };
+// Sorts [first, last) by `less`, a strict total order (so the result is std::sort's),
+// by insertion: for the short lists of land() (up to about 20 candidates), without the
+// library's call to memmove per element moved.
+template <class T, class Less>
+void insertion_sort(T* first, T* last, Less&& less) {
+  if (last - first < 2) return;
+  for (T* i = first + 1; i < last; ++i) {
+    const T v = *i;
+    T* j = i;
+    for (; j > first && less(v, *(j - 1)); --j) *j = *(j - 1);
+    *j = v;
+  }
+}
 }  // namespace
 
 bool TransitionModel::land(const HexState& x, const SupportOption& opt, double step, int count,
@@ -312,7 +325,7 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
       if (read >= top_k) {
         nominal = next.body + nominal_offset_[i];
         for (Candidate& c : cand) c.km = sectors[i].exit_distance_inside(terrain_.foothold(c.id), back);
-        std::sort(cand.begin(), cand.end(), better);
+        insertion_sort(cand.data(), cand.data() + cand.size(), better);
         if (cand[static_cast<std::size_t>(top_k - 1)].km >= floor) {
           single = i;
           single_read = read;
@@ -390,7 +403,7 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
           std::partial_sort(cand.begin(), cand.begin() + size[k], cand.end(), better);
           ordered[k] = size[k];
         } else if (n <= 8) {
-          std::sort(cand.begin(), cand.end(), better);
+          insertion_sort(cand.data(), cand.data() + n, better);
           ordered[k] = n;
         }  // else ordered on first read
         continue;
