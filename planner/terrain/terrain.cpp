@@ -1,5 +1,9 @@
 #include "terrain/terrain.h"
 
+#ifdef __SSE2__
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -234,13 +238,46 @@ void Terrain::collect_in(const AnnularSector& sector, const Vec2& lo, const Vec2
   out.clear();
   const auto [smin, smax] = sector.bounds();
   std::size_t n = 0;  // hits so far; out is sized ahead, each point written, n advanced when it is in
+#ifdef __SSE2__
+  // contains()'s constants (default tolerance) and the box, in both lanes.
+  constexpr double kTol = 1e-9;
+  const double r_lo = std::max(0.0, sector.r_min - kTol), r_hi = sector.r_max + kTol;
+  const struct {
+    __m128d ax, ay, r2_lo, r2_hi, lo_x, lo_y, hi_x, hi_y, neg_tol, box_lo_x, box_lo_y, box_hi_x, box_hi_y;
+  } sse{_mm_set1_pd(sector.apex.x()), _mm_set1_pd(sector.apex.y()), _mm_set1_pd(r_lo * r_lo), _mm_set1_pd(r_hi * r_hi),
+        _mm_set1_pd(sector.ray_lo.x()), _mm_set1_pd(sector.ray_lo.y()), _mm_set1_pd(sector.ray_hi.x()),
+        _mm_set1_pd(sector.ray_hi.y()), _mm_set1_pd(-kTol), _mm_set1_pd(lo.x()), _mm_set1_pd(lo.y()),
+        _mm_set1_pd(hi.x()), _mm_set1_pd(hi.y())};
+#endif
   visit_cells(sector, smin.cwiseMax(lo), smax.cwiseMin(hi), lo, hi, [&](std::uint32_t first, std::uint32_t last, bool inside) {
     if (out.size() < n + (last - first)) out.resize(std::max<std::size_t>(2 * out.size(), n + (last - first)));
     if (inside) {
       for (std::uint32_t k = first; k < last; ++k, ++n) out[n] = {cell_points_[k], cell_items_[k]};
       return false;
     }
-    for (std::uint32_t k = first; k < last; ++k) {
+    std::uint32_t k = first;
+#ifdef __SSE2__
+    // Two points at a time: the same operations as contains() and the box test, lane by lane
+    // (IEEE arithmetic, no contraction), so the same truth values.
+    for (; k + 1 < last; k += 2) {
+      const __m128d p0 = _mm_loadu_pd(cell_points_[k].data()), p1 = _mm_loadu_pd(cell_points_[k + 1].data());
+      const __m128d px = _mm_unpacklo_pd(p0, p1), py = _mm_unpackhi_pd(p0, p1);
+      const __m128d qx = _mm_sub_pd(px, sse.ax), qy = _mm_sub_pd(py, sse.ay);
+      const __m128d r2 = _mm_add_pd(_mm_mul_pd(qx, qx), _mm_mul_pd(qy, qy));
+      const __m128d c_lo = _mm_sub_pd(_mm_mul_pd(sse.lo_x, qy), _mm_mul_pd(sse.lo_y, qx));  // cross(ray_lo, q)
+      const __m128d c_hi = _mm_sub_pd(_mm_mul_pd(qx, sse.hi_y), _mm_mul_pd(qy, sse.hi_x));  // cross(q, ray_hi)
+      __m128d in = _mm_and_pd(_mm_cmpge_pd(r2, sse.r2_lo), _mm_cmple_pd(r2, sse.r2_hi));
+      in = _mm_and_pd(in, _mm_and_pd(_mm_cmpge_pd(c_lo, sse.neg_tol), _mm_cmpge_pd(c_hi, sse.neg_tol)));
+      in = _mm_and_pd(in, _mm_and_pd(_mm_cmpge_pd(px, sse.box_lo_x), _mm_cmple_pd(px, sse.box_hi_x)));
+      in = _mm_and_pd(in, _mm_and_pd(_mm_cmpge_pd(py, sse.box_lo_y), _mm_cmple_pd(py, sse.box_hi_y)));
+      const int mask = _mm_movemask_pd(in);
+      out[n] = {cell_points_[k], cell_items_[k]};
+      n += static_cast<std::size_t>(mask & 1);
+      out[n] = {cell_points_[k + 1], cell_items_[k + 1]};
+      n += static_cast<std::size_t>(mask >> 1);
+    }
+#endif
+    for (; k < last; ++k) {
       const Vec2& p = cell_points_[k];
       out[n] = {p, cell_items_[k]};
       const int in_box = int{p.x() >= lo.x()} & int{p.x() <= hi.x()} & int{p.y() >= lo.y()} & int{p.y() <= hi.y()};
