@@ -207,6 +207,10 @@ public:
 
 private:
   struct Candidate {
+    // Left uninitialised by default: land() sizes its scratch lists ahead and writes each
+    // element it keeps, and zeroing them first was a measurable part of a landing.
+    Candidate() {}
+    Candidate(FootholdId id_, double km_, double km_bound_) : id(id_), km(km_), km_bound(km_bound_) {}
     FootholdId id;
     double km;        // kinematic margin after landing, m (computed only when needed)
     double km_bound;  // m, an upper bound on km

@@ -49,6 +49,8 @@ public:
   }
   // A foothold and its id, as collect_in lists them.
   struct Hit {
+    Hit() {}  // left uninitialised: collect_in sizes its output ahead and writes each element
+    Hit(const Vec2& p_, FootholdId id_) : p(p_), id(id_) {}
     Vec2 p;
     FootholdId id;
   };
