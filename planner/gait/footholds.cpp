@@ -502,7 +502,17 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
         // feet in leg order around it the star-shaped pass applies.
         double sm, sm_score;
         if (next_lift < 0) {
-          sm = feet_in_angular_order_ ? star_hull_margin(pts.data(), n, next.body) : hull_margin(pts.data(), n, next.body);
+          // A combination that cannot enter the winners may stop at any edge whose distance
+          // already makes its score no better than the last winner's (the margin only falls
+          // with more edges, and w_sm >= 0 keeps the score monotone in it).
+          const double km_term = 0.0 + params_.w_km * mean_km;  // the score below, before its SM term
+          const bool may_give_up = n_best == count && params_.w_sm >= 0;
+          sm = feet_in_angular_order_
+                   ? star_hull_margin_until(pts.data(), n, next.body,
+                                            [&](double least) {
+                                              return may_give_up && km_term + params_.w_sm * least <= best[count - 1].score;
+                                            })
+                   : hull_margin(pts.data(), n, next.body);
           sm_score = sm;
         } else {  // the margin over every foot is computed for the winners only (below)
           std::array<Vec2, kLegs> rest;

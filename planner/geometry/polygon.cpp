@@ -113,33 +113,6 @@ double hull_margin(const Vec2* pts, int n, const Vec2& p) {
   return n < 2 ? -std::numeric_limits<double>::infinity() : sm;
 }
 
-double star_hull_margin(const Vec2* pts, int n, const Vec2& p) {
-  std::array<int, ConvexPolygon::kCapacity> idx;
-  for (int i = 0; i < n; ++i) idx[i] = i;
-  int m = n;
-  for (bool removed = true; removed && m > 3;) {
-    removed = false;
-    for (int k = 0; k < m; ++k) {  // (neighbours by a wrap, not a division per vertex)
-      const Vec2& a = pts[idx[k == 0 ? m - 1 : k - 1]];
-      const Vec2& b = pts[idx[k]];
-      const Vec2& c = pts[idx[k + 1 == m ? 0 : k + 1]];
-      if (cross(b - a, c - b) <= 0) {  // not a left turn: b is inside the hull or on an edge
-        for (int j = k; j + 1 < m; ++j) idx[j] = idx[j + 1];
-        --m;
-        removed = true;
-        break;
-      }
-    }
-  }
-  double sm = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < m; ++k) {
-    const Vec2& a = pts[idx[k]];
-    const Vec2 e = pts[idx[k + 1 == m ? 0 : k + 1]] - a;
-    sm = std::min(sm, cross(e, p - a) / e.norm());
-  }
-  return sm;
-}
-
 double advance_amount(const ConvexPolygon& poly, const Vec2& p, const Vec2& dir, double margin) {
   if (poly.degenerate()) return 0.0;
   const int n = poly.size();

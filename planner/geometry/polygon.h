@@ -5,6 +5,7 @@
 // keeps the hot path free of allocation.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <limits>
@@ -53,10 +54,43 @@ double stability_margin(const ConvexPolygon& poly, const Vec2& p);
 // the hull bounds a region; <= 0 for collinear points.
 double hull_margin(const Vec2* pts, int n, const Vec2& p);
 
-// The same for n <= 6 points given in counter-clockwise angular order around p, with p
-// strictly inside their hull (the star-shaped case: reflex vertices are dropped in one
-// Graham-style pass). Identical to stability_margin(convex_hull(...), p) there.
-double star_hull_margin(const Vec2* pts, int n, const Vec2& p);
+// star_hull_margin (below) that may stop early: after each hull edge, when give_up(the
+// least distance so far) holds, it returns that distance, which is then at least the
+// margin (every edge left can only lower it). Otherwise, the margin.
+template <class GiveUp>
+double star_hull_margin_until(const Vec2* pts, int n, const Vec2& p, GiveUp&& give_up) {
+  std::array<int, ConvexPolygon::kCapacity> idx;
+  for (int i = 0; i < n; ++i) idx[i] = i;
+  int m = n;
+  for (bool removed = true; removed && m > 3;) {
+    removed = false;
+    for (int k = 0; k < m; ++k) {  // (neighbours by a wrap, not a division per vertex)
+      const Vec2& a = pts[idx[k == 0 ? m - 1 : k - 1]];
+      const Vec2& b = pts[idx[k]];
+      const Vec2& c = pts[idx[k + 1 == m ? 0 : k + 1]];
+      if (cross(b - a, c - b) <= 0) {  // not a left turn: b is inside the hull or on an edge
+        for (int j = k; j + 1 < m; ++j) idx[j] = idx[j + 1];
+        --m;
+        removed = true;
+        break;
+      }
+    }
+  }
+  double sm = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < m; ++k) {
+    const Vec2& a = pts[idx[k]];
+    const Vec2 e = pts[idx[k + 1 == m ? 0 : k + 1]] - a;
+    sm = std::min(sm, cross(e, p - a) / e.norm());
+    if (give_up(sm)) break;
+  }
+  return sm;
+}
+// The same as hull_margin for n <= 6 points given in counter-clockwise angular order around
+// p, with p strictly inside their hull (the star-shaped case: reflex vertices are dropped
+// in one Graham-style pass). Identical to stability_margin(convex_hull(...), p) there.
+inline double star_hull_margin(const Vec2* pts, int n, const Vec2& p) {
+  return star_hull_margin_until(pts, n, p, [](double) { return false; });
+}
 
 // Advance amount AA: the largest t >= 0 such that p + t * dir keeps a stability margin of
 // at least `margin` (i.e. stays in the reduced polygon). dir is a unit vector. Returns 0
