@@ -46,6 +46,31 @@ TEST(Polygon, StabilityMarginIsSignedDistanceToNearestEdge) {
   EXPECT_DOUBLE_EQ(stability_margin(seg, {1, 0.5}), -0.5);
 }
 
+TEST(Polygon, StarHullMarginUntilStopsAtTheFirstEdgeThatGivesUp) {
+  // The square [-1, 1]^2 in counter-clockwise order with a reflex point (0.9, 0) between
+  // the first two corners, which the star pass drops. Seen from p = (-0.5, 0) the edges, in
+  // order from (1, -1), lie at distances 1.5 (x = 1), 1 (y = 1), 0.5 (x = -1), 1 (y = -1).
+  const Vec2 pts[5] = {{1, -1}, {0.9, 0}, {1, 1}, {-1, 1}, {-1, -1}};
+  const Vec2 p(-0.5, 0);
+  int calls = 0;
+  auto never = [&](double) {
+    ++calls;
+    return false;
+  };
+  EXPECT_DOUBLE_EQ(star_hull_margin_until(pts, 5, p, never), 0.5);  // all four edges: the margin
+  EXPECT_EQ(calls, 4);
+  EXPECT_DOUBLE_EQ(star_hull_margin(pts, 5, p), 0.5);
+  // Giving up once the least distance is at most 1.2: after the second edge, with 1 (at least
+  // the margin 0.5, as promised).
+  calls = 0;
+  auto below = [&](double least) {
+    ++calls;
+    return least <= 1.2;
+  };
+  EXPECT_DOUBLE_EQ(star_hull_margin_until(pts, 5, p, below), 1.0);
+  EXPECT_EQ(calls, 2);
+}
+
 TEST(Polygon, AdvanceAmountStopsAtTheReducedPolygon) {
   const ConvexPolygon sq = hull({{0, 0}, {2, 0}, {2, 2}, {0, 2}});
   EXPECT_DOUBLE_EQ(advance_amount(sq, {1, 1}, {1, 0}, 0.25), 0.75);
