@@ -375,6 +375,7 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
     if (has_leg(s, i)) by_leg[i] = terrain_.foothold(x.foot[i]);
   LegMask down = s;
   int next_lift = -1;
+  int first_edge = 0;  // star_hull_margin_until's hint: the hull edge of the last least distance
   // The support feet's part of both SM bounds below (they stay where they are).
   SupportBound support_feet;
   for (int i = 0; i < kLegs; ++i)
@@ -511,7 +512,8 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
                    ? star_hull_margin_until(pts.data(), n, next.body,
                                             [&](double least) {
                                               return may_give_up && km_term + params_.w_sm * least <= best[count - 1].score;
-                                            })
+                                            },
+                                            first_edge)
                    : hull_margin(pts.data(), n, next.body);
           sm_score = sm;
         } else {  // the margin over every foot is computed for the winners only (below)

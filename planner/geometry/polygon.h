@@ -56,9 +56,13 @@ double hull_margin(const Vec2* pts, int n, const Vec2& p);
 
 // star_hull_margin (below) that may stop early: after each hull edge, when give_up(the
 // least distance so far) holds, it returns that distance, which is then at least the
-// margin (every edge left can only lower it). Otherwise, the margin.
+// margin (every edge left can only lower it). Otherwise, the margin. The edges are taken
+// in turn from the one at position `first_edge` of the hull (clamped to it), and
+// first_edge is set to the position of the least distance found: a hint for the next
+// call, so that the edge likeliest to give up comes first (the minimum does not depend on
+// the order).
 template <class GiveUp>
-double star_hull_margin_until(const Vec2* pts, int n, const Vec2& p, GiveUp&& give_up) {
+double star_hull_margin_until(const Vec2* pts, int n, const Vec2& p, GiveUp&& give_up, int& first_edge) {
   std::array<int, ConvexPolygon::kCapacity> idx;
   for (int i = 0; i < n; ++i) idx[i] = i;
   int m = n;
@@ -77,10 +81,15 @@ double star_hull_margin_until(const Vec2* pts, int n, const Vec2& p, GiveUp&& gi
     }
   }
   double sm = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < m; ++k) {
+  int k = std::clamp(first_edge, 0, m - 1);
+  for (int done = 0; done < m; ++done, k = k + 1 == m ? 0 : k + 1) {
     const Vec2& a = pts[idx[k]];
     const Vec2 e = pts[idx[k + 1 == m ? 0 : k + 1]] - a;
-    sm = std::min(sm, cross(e, p - a) / e.norm());
+    const double d = cross(e, p - a) / e.norm();
+    if (d < sm) {
+      sm = d;
+      first_edge = k;
+    }
     if (give_up(sm)) break;
   }
   return sm;
@@ -89,7 +98,8 @@ double star_hull_margin_until(const Vec2* pts, int n, const Vec2& p, GiveUp&& gi
 // p, with p strictly inside their hull (the star-shaped case: reflex vertices are dropped
 // in one Graham-style pass). Identical to stability_margin(convex_hull(...), p) there.
 inline double star_hull_margin(const Vec2* pts, int n, const Vec2& p) {
-  return star_hull_margin_until(pts, n, p, [](double) { return false; });
+  int first_edge = 0;
+  return star_hull_margin_until(pts, n, p, [](double) { return false; }, first_edge);
 }
 
 // Advance amount AA: the largest t >= 0 such that p + t * dir keeps a stability margin of

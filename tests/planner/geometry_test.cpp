@@ -48,8 +48,9 @@ TEST(Polygon, StabilityMarginIsSignedDistanceToNearestEdge) {
 
 TEST(Polygon, StarHullMarginUntilStopsAtTheFirstEdgeThatGivesUp) {
   // The square [-1, 1]^2 in counter-clockwise order with a reflex point (0.9, 0) between
-  // the first two corners, which the star pass drops. Seen from p = (-0.5, 0) the edges, in
-  // order from (1, -1), lie at distances 1.5 (x = 1), 1 (y = 1), 0.5 (x = -1), 1 (y = -1).
+  // the first two corners, which the star pass drops. Seen from p = (-0.5, 0) the hull's
+  // edges, at positions 0-3 from (1, -1), lie at distances 1.5 (x = 1), 1 (y = 1),
+  // 0.5 (x = -1) and 1 (y = -1).
   const Vec2 pts[5] = {{1, -1}, {0.9, 0}, {1, 1}, {-1, 1}, {-1, -1}};
   const Vec2 p(-0.5, 0);
   int calls = 0;
@@ -57,18 +58,33 @@ TEST(Polygon, StarHullMarginUntilStopsAtTheFirstEdgeThatGivesUp) {
     ++calls;
     return false;
   };
-  EXPECT_DOUBLE_EQ(star_hull_margin_until(pts, 5, p, never), 0.5);  // all four edges: the margin
+  int first_edge = 0;
+  EXPECT_DOUBLE_EQ(star_hull_margin_until(pts, 5, p, never, first_edge), 0.5);  // all four edges: the margin
   EXPECT_EQ(calls, 4);
+  EXPECT_EQ(first_edge, 2);  // the edge x = -1
   EXPECT_DOUBLE_EQ(star_hull_margin(pts, 5, p), 0.5);
-  // Giving up once the least distance is at most 1.2: after the second edge, with 1 (at least
-  // the margin 0.5, as promised).
+  // Giving up once the least distance is at most 1.2, from edge 0: after edges 0 and 1,
+  // with 1 (at least the margin 0.5, as promised), and edge 1 as the next hint.
   calls = 0;
+  first_edge = 0;
   auto below = [&](double least) {
     ++calls;
     return least <= 1.2;
   };
-  EXPECT_DOUBLE_EQ(star_hull_margin_until(pts, 5, p, below), 1.0);
+  EXPECT_DOUBLE_EQ(star_hull_margin_until(pts, 5, p, below, first_edge), 1.0);
   EXPECT_EQ(calls, 2);
+  EXPECT_EQ(first_edge, 1);
+  // From edge 2 (the hint of the first call) it gives up at once, with the margin 0.5; a hint
+  // past the hull's last position starts at its last edge (y = -1, distance 1).
+  calls = 0;
+  first_edge = 2;
+  EXPECT_DOUBLE_EQ(star_hull_margin_until(pts, 5, p, below, first_edge), 0.5);
+  EXPECT_EQ(calls, 1);
+  calls = 0;
+  first_edge = 5;
+  EXPECT_DOUBLE_EQ(star_hull_margin_until(pts, 5, p, below, first_edge), 1.0);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(first_edge, 3);
 }
 
 TEST(Polygon, AdvanceAmountStopsAtTheReducedPolygon) {
