@@ -327,8 +327,6 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
   // states it draws (each at most once).
   const int per = params_.footholds_per_action;
   const auto& table = support_state_table();
-  std::vector<std::uint32_t>& slots = slot_buffer_;
-  slots = slots_by_ground_[x.contact()];
   if (x.broken & x.contact()) {
     // Broken legs still down: the fault rule needs every support state, so draw from the
     // whole action space (rare: only until those legs are lifted).
@@ -337,6 +335,17 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
     next = scratch_states_[rng.below(static_cast<std::uint32_t>(scratch_states_.size()))];
     return true;
   }
+  // The slots left to draw are those of the ground mask, as if copied and each rejected one
+  // replaced by the last (swap-remove). The copy is virtual: a position holds its overwrite
+  // when stamped with this draw's generation, else the list's own slot.
+  const std::vector<std::uint32_t>& listed = slots_by_ground_[x.contact()];
+  if (++slot_generation_ == 0) {  // the stamps wrapped: none may look current
+    std::fill(slot_stamp_.begin(), slot_stamp_.end(), 0u);
+    slot_generation_ = 1;
+  }
+  const std::uint32_t generation = slot_generation_;
+  const auto slot_at = [&](std::uint32_t pos) { return slot_stamp_[pos] == generation ? slot_moved_[pos] : listed[pos]; };
+  std::uint32_t left = static_cast<std::uint32_t>(listed.size());
   StateLines lines;
   HeadingKm hk;
   HeadingKm* const sway = init_state(x, lines, hk);
@@ -344,9 +353,9 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
   std::array<SupportOption, kSupportStateCount> option;
   std::array<double, 3> steps;
   auto& landed = scratch_states_;
-  while (!slots.empty()) {
-    const std::uint32_t pick = rng.below(static_cast<std::uint32_t>(slots.size()));
-    const std::uint32_t slot = slots[pick];
+  while (left > 0) {
+    const std::uint32_t pick = rng.below(left);
+    const std::uint32_t slot = slot_at(pick);
     const std::uint32_t k = slot >> 8, j = (slot >> 4) & 0xF, combo = slot & 0xF;
     if (!known[k]) known[k] = evaluate_support(x, table[k], lines, ReverseEdge::FromTail, true, option[k], sway) ? 1 : -1;
     bool taken = false;
@@ -358,8 +367,9 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
       next = landed[combo];
       return true;
     }
-    slots[pick] = slots.back();
-    slots.pop_back();
+    slot_moved_[pick] = slot_at(left - 1);
+    slot_stamp_[pick] = generation;
+    --left;
   }
   return false;
 }

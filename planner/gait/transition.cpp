@@ -51,6 +51,8 @@ TransitionModel::TransitionModel(const Robot& robot, const Terrain& terrain, con
           slots_by_ground_[ground].push_back(k << 8 | j << 4 | c);
     }
   }
+  slot_moved_.assign(slots_by_ground_[kAllLegs].size(), 0);  // every ground mask's list is a part of this one
+  slot_stamp_.assign(slot_moved_.size(), 0);
   // A foot in its sector is seen from the body centre within +-delta of its hip bearing
   // (largest at the outer radius and the sector's edge). When neighbouring bearings are
   // more than 2 delta apart, the feet on the ground are always in leg order around the COG.

@@ -346,7 +346,10 @@ private:
     return memo_bits_now_ == 0 ? 0 : static_cast<std::size_t>(hash >> (64 - memo_bits_now_));
   }
   std::uint16_t memo_tag(std::uint64_t hash) const { return static_cast<std::uint16_t>(hash >> (48 - memo_bits_now_)); }
-  mutable std::vector<std::uint32_t> slot_buffer_;
+  // random_step's virtual copy of the slots (see there): per position, the slot moved into
+  // it and the generation of the draw that moved it; sized for the longest list.
+  mutable std::vector<std::uint32_t> slot_moved_, slot_stamp_;
+  mutable std::uint32_t slot_generation_ = 0;
   // crippled(): per mask of legs out, 1 when the working legs can walk, 0 when not, -1 not
   // yet known (check_stance runs once per mask, on first use).
   mutable std::array<std::int8_t, 64> walkable_{};
