@@ -84,9 +84,9 @@ private:
   // The grid walk behind visit_until and collect_in: calls cell(first, last, inside) for
   // the points [first, last) of cell_points_ of each grid cell that meets [mn, mx] and
   // holds any, row by row, until it returns true; returns whether it did. The cell tests
-  // pay for themselves only on cells of several points: such a cell wholly outside the
-  // sector is skipped, and `inside` says that its box lies wholly inside the sector and
-  // the box [in_lo, in_hi] (no test per point needed).
+  // pay for themselves only on cells of many points (kCellTestsFrom): such a cell wholly
+  // outside the sector is skipped, and `inside` says that its box lies wholly inside the
+  // sector and the box [in_lo, in_hi] (no test per point needed).
   template <class Cell>
   bool visit_cells(const AnnularSector& sector, const Vec2& mn, const Vec2& mx, const Vec2& in_lo, const Vec2& in_hi,
                    Cell&& cell) const {
@@ -100,17 +100,22 @@ private:
         const std::uint32_t first = cell_start_[c], last = cell_start_[c + 1];
         if (first == last) continue;
         bool inside = false;
-        if (last - first >= 4) {
+        if (last - first >= kCellTestsFrom) {
           const Vec2 box_lo = cell_lo(cx, cy), box_hi = cell_hi(cx, cy);
           if (cell_outside(sector, box_lo, box_hi)) continue;
-          inside = sector.contains_box(box_lo, box_hi) && (box_lo.array() >= in_lo.array()).all() &&
-                   (box_hi.array() <= in_hi.array()).all();
+          inside = (box_lo.array() >= in_lo.array()).all() && (box_hi.array() <= in_hi.array()).all() &&
+                   sector.contains_box(box_lo, box_hi);  // (the cheap test first: a window's box seldom holds a cell)
         }
         if (cell(first, last, inside)) return true;
       }
     }
     return false;
   }
+  // The fewest points a cell needs for visit_cells' cell tests. Below it they cost more than
+  // they save: with cells of 4 points and more tested, bricks took about 10% more CPU in all
+  // (branches that are hard to predict, against points tested two at a time). 32 keeps
+  // them for maps denser than 0.05 m (25 points to a full cell).
+  static constexpr std::uint32_t kCellTestsFrom = 32;
   void build_index();
   // True only when no point of a cell can pass sector.contains (default tolerance): its box
   // [box_lo, box_hi] (cell_lo, cell_hi: widened against rounding in cell_of) lies beyond

@@ -180,11 +180,13 @@ TEST(TerrainRows, AMapPastTheComplexityLimitIsRefusedNamingIt) {
 // heading, among them ones whose arcs and rays pass exactly through grid points (apex on
 // the grid, radii and ray directions at grid multiples), where the tolerance decides.
 namespace {
-// The terrain of the query tests: a 0.05 m grid over [-2, 2]^2 and 300 points drawn from rng
-// in [-2.5, 2.5]^2.
-MapSpec query_map(Rng& rng) {
+// The terrain of the query tests: a grid over [-2, 2]^2 and 300 points drawn from rng in
+// [-2.5, 2.5]^2. The 0.05 m grid holds up to 25 points to a 0.25 m cell of the index, fewer
+// than its cell tests need (Terrain::kCellTestsFrom = 32), so every point is tested; the
+// 0.02 m grid holds 144 to 169, so whole cells are skipped or taken.
+MapSpec query_map(Rng& rng, double resolution) {
   MapSpec m;
-  m.resolution = 0.05;
+  m.resolution = resolution;
   m.regions.push_back(rect(-2, -2, 2, 2));
   for (int k = 0; k < 300; ++k) m.points.push_back(Vec2(rng.uniform(-2.5, 2.5), rng.uniform(-2.5, 2.5)));
   return m;
@@ -192,32 +194,34 @@ MapSpec query_map(Rng& rng) {
 }  // namespace
 
 TEST(TerrainQuery, ForEachInVisitsExactlyThePointsTheSectorContains) {
-  Rng rng(20261216);
-  const Terrain t(query_map(rng), {});
-  int visited_total = 0;
-  for (int trial = 0; trial < 400; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const bool on_grid = trial % 2 == 0;
-    const Vec2 apex = on_grid ? Vec2(std::round(rng.uniform(-2, 2) / 0.05) * 0.05, std::round(rng.uniform(-2, 2) / 0.05) * 0.05)
-                              : Vec2(rng.uniform(-2.2, 2.2), rng.uniform(-2.2, 2.2));
-    const double heading = on_grid ? (trial % 8) * M_PI / 4 : rng.uniform(-M_PI, M_PI);
-    const double r_min = trial % 3 == 0 ? 0.0 : (on_grid ? 0.05 * (1 + trial % 5) : rng.uniform(0, 0.5));
-    const double r_max = on_grid ? r_min + 0.05 * (2 + trial % 17) : r_min + rng.uniform(0.05, 1.5);
-    const double half = on_grid ? M_PI / 4 * (1 + trial % 2) : rng.uniform(0.05, M_PI / 2);
-    const AnnularSector sector(apex, heading, r_min, r_max, half);
-    std::set<FootholdId> expected;
-    for (std::size_t id = 0; id < t.size(); ++id)
-      if (sector.contains(t.footholds()[id])) expected.insert(static_cast<FootholdId>(id));
-    std::multiset<FootholdId> seen;
-    t.for_each_in(sector, [&](FootholdId id, const Vec2& p) {
-      EXPECT_EQ(p, t.foothold(id));
-      seen.insert(id);
-    });
-    EXPECT_EQ(std::set<FootholdId>(seen.begin(), seen.end()), expected);
-    EXPECT_EQ(seen.size(), expected.size());  // each once
-    visited_total += static_cast<int>(seen.size());
+  for (const double resolution : {0.05, 0.02}) {
+    Rng rng(20261216);
+    const Terrain t(query_map(rng, resolution), {});
+    int visited_total = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+      SCOPED_TRACE("resolution " + std::to_string(resolution) + ", trial " + std::to_string(trial));
+      const bool on_grid = trial % 2 == 0;
+      const Vec2 apex = on_grid ? Vec2(std::round(rng.uniform(-2, 2) / 0.05) * 0.05, std::round(rng.uniform(-2, 2) / 0.05) * 0.05)
+                                : Vec2(rng.uniform(-2.2, 2.2), rng.uniform(-2.2, 2.2));
+      const double heading = on_grid ? (trial % 8) * M_PI / 4 : rng.uniform(-M_PI, M_PI);
+      const double r_min = trial % 3 == 0 ? 0.0 : (on_grid ? 0.05 * (1 + trial % 5) : rng.uniform(0, 0.5));
+      const double r_max = on_grid ? r_min + 0.05 * (2 + trial % 17) : r_min + rng.uniform(0.05, 1.5);
+      const double half = on_grid ? M_PI / 4 * (1 + trial % 2) : rng.uniform(0.05, M_PI / 2);
+      const AnnularSector sector(apex, heading, r_min, r_max, half);
+      std::set<FootholdId> expected;
+      for (std::size_t id = 0; id < t.size(); ++id)
+        if (sector.contains(t.footholds()[id])) expected.insert(static_cast<FootholdId>(id));
+      std::multiset<FootholdId> seen;
+      t.for_each_in(sector, [&](FootholdId id, const Vec2& p) {
+        EXPECT_EQ(p, t.foothold(id));
+        seen.insert(id);
+      });
+      EXPECT_EQ(std::set<FootholdId>(seen.begin(), seen.end()), expected);
+      EXPECT_EQ(seen.size(), expected.size());  // each once
+      visited_total += static_cast<int>(seen.size());
+    }
+    EXPECT_GT(visited_total, 1000);  // the sectors do hold points (not a vacuous comparison)
   }
-  EXPECT_GT(visited_total, 1000);  // the sectors do hold points (not a vacuous comparison)
 }
 
 TEST(TerrainQuery, CollectInListsExactlyTheSectorsFootholdsInTheBox) {
@@ -225,41 +229,43 @@ TEST(TerrainQuery, CollectInListsExactlyTheSectorsFootholdsInTheBox) {
   // with a scan of every point (contains() and the closed box), on the grid and off it,
   // with a box around part of the sector, an infinite one (the whole sector) and an empty
   // one (lo > hi: nothing).
-  Rng rng(20261218);
-  const Terrain t(query_map(rng), {});
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<Terrain::Hit> hits;
-  int listed_total = 0, partial = 0;
-  for (int trial = 0; trial < 300; ++trial) {
-    SCOPED_TRACE("trial " + std::to_string(trial));
-    const Vec2 apex(rng.uniform(-2.2, 2.2), rng.uniform(-2.2, 2.2));
-    const AnnularSector sector(apex, rng.uniform(-M_PI, M_PI), rng.uniform(0, 0.4), rng.uniform(0.5, 1.2),
-                               rng.uniform(0.1, M_PI / 2));
-    Vec2 lo(-inf, -inf), hi(inf, inf);
-    if (trial % 3 == 1) {  // a box that cuts the sector
-      lo = apex + Vec2(rng.uniform(-1, 0.5), rng.uniform(-1, 0.5));
-      hi = lo + Vec2(rng.uniform(0.1, 1), rng.uniform(0.1, 1));
-    } else if (trial % 3 == 2 && trial % 5 == 0) {  // empty
-      lo = apex + Vec2(0.1, 0);
-      hi = apex;
+  for (const double resolution : {0.05, 0.02}) {
+    Rng rng(20261218);
+    const Terrain t(query_map(rng, resolution), {});
+    const double inf = std::numeric_limits<double>::infinity();
+    std::vector<Terrain::Hit> hits;
+    int listed_total = 0, partial = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+      SCOPED_TRACE("resolution " + std::to_string(resolution) + ", trial " + std::to_string(trial));
+      const Vec2 apex(rng.uniform(-2.2, 2.2), rng.uniform(-2.2, 2.2));
+      const AnnularSector sector(apex, rng.uniform(-M_PI, M_PI), rng.uniform(0, 0.4), rng.uniform(0.5, 1.2),
+                                 rng.uniform(0.1, M_PI / 2));
+      Vec2 lo(-inf, -inf), hi(inf, inf);
+      if (trial % 3 == 1) {  // a box that cuts the sector
+        lo = apex + Vec2(rng.uniform(-1, 0.5), rng.uniform(-1, 0.5));
+        hi = lo + Vec2(rng.uniform(0.1, 1), rng.uniform(0.1, 1));
+      } else if (trial % 3 == 2 && trial % 5 == 0) {  // empty
+        lo = apex + Vec2(0.1, 0);
+        hi = apex;
+      }
+      std::set<FootholdId> expected;
+      for (std::size_t id = 0; id < t.size(); ++id) {
+        const Vec2& p = t.footholds()[id];
+        if (sector.contains(p) && p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y())
+          expected.insert(static_cast<FootholdId>(id));
+      }
+      t.collect_in(sector, lo, hi, hits);
+      std::multiset<FootholdId> seen;
+      for (const Terrain::Hit& h : hits) {
+        EXPECT_EQ(h.p, t.foothold(h.id));
+        seen.insert(h.id);
+      }
+      EXPECT_EQ(std::set<FootholdId>(seen.begin(), seen.end()), expected);
+      EXPECT_EQ(seen.size(), expected.size());  // each once
+      listed_total += static_cast<int>(seen.size());
+      partial += trial % 3 == 1 && !expected.empty();
     }
-    std::set<FootholdId> expected;
-    for (std::size_t id = 0; id < t.size(); ++id) {
-      const Vec2& p = t.footholds()[id];
-      if (sector.contains(p) && p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y())
-        expected.insert(static_cast<FootholdId>(id));
-    }
-    t.collect_in(sector, lo, hi, hits);
-    std::multiset<FootholdId> seen;
-    for (const Terrain::Hit& h : hits) {
-      EXPECT_EQ(h.p, t.foothold(h.id));
-      seen.insert(h.id);
-    }
-    EXPECT_EQ(std::set<FootholdId>(seen.begin(), seen.end()), expected);
-    EXPECT_EQ(seen.size(), expected.size());  // each once
-    listed_total += static_cast<int>(seen.size());
-    partial += trial % 3 == 1 && !expected.empty();
+    EXPECT_GT(listed_total, 1000);  // the sectors do hold points (not a vacuous comparison)
+    EXPECT_GT(partial, 30);         // and the cutting boxes keep some of them
   }
-  EXPECT_GT(listed_total, 1000);  // the sectors do hold points (not a vacuous comparison)
-  EXPECT_GT(partial, 30);         // and the cutting boxes keep some of them
 }
