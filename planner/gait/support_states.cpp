@@ -75,10 +75,7 @@ void TransitionModel::init_lines(const HexState& x, StateLines& lines) const {
     if (has_leg(lines.ground, i)) lines.p[i] = terrain_.foothold(x.foot[i]);
 }
 
-void TransitionModel::ensure_line(StateLines& lines, int i, int j) const {
-  if (i > j) std::swap(i, j);
-  const std::uint64_t bit = std::uint64_t{1} << (i * kLegs + j);
-  if (lines.known & bit) return;
+void TransitionModel::compute_line(StateLines& lines, int i, int j, std::uint64_t bit) const {
   lines.known |= bit;
   const auto& p = lines.p;
   const Vec2 e = p[j] - p[i];

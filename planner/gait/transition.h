@@ -13,6 +13,7 @@
 #include <array>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hexplan {
@@ -273,7 +274,14 @@ private:
   // and, with body sway, the KM along every heading in hk. Returns &hk with sway, else
   // nullptr (what evaluate_support takes).
   HeadingKm* init_state(const HexState& x, StateLines& lines, HeadingKm& hk) const;
-  void ensure_line(StateLines& lines, int i, int j) const;
+  // Computes the line through ground feet i and j into `lines`, once per state (the check
+  // is inline: most calls find the line known).
+  void ensure_line(StateLines& lines, int i, int j) const {
+    if (i > j) std::swap(i, j);
+    const std::uint64_t bit = std::uint64_t{1} << (i * kLegs + j);
+    if (!(lines.known & bit)) compute_line(lines, i, j, bit);
+  }
+  void compute_line(StateLines& lines, int i, int j, std::uint64_t bit) const;
   // Whether ground foot b lies strictly to the right of the line from foot a to foot c
   // (farther than 1e-9 m; the side measured from the lower-numbered of a and c).
   static bool strictly_right(const StateLines& lines, int a, int c, int b);
