@@ -85,6 +85,16 @@ std::uint64_t TransitionModel::memo_hash(LegMask s, LegMask broken, std::uint8_t
   return (h ^ step) * kMix;
 }
 
+void TransitionModel::set_landing(const HexState& x, LegMask s, const Vec2& body, double step, HexState& y) const {
+  y.body = body;
+  y.support = s;
+  y.step = step;
+  y.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
+  y.broken = faults_.at(y.index);
+  y.replaced = step < params_.progress_eps;
+  y.advance = advance_of(body);
+}
+
 bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, double step, int count,
                               std::vector<HexState>& out, bool fault_tolerant) const {
   if (count != 1) return land_uncached(x, s, body, step, count, out, fault_tolerant);
@@ -125,15 +135,9 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
   if (hit) {
     if (!(m.flags & kMemoLanded)) return false;
     HexState& y = out.emplace_back();
-    y.body = body;
-    y.step = step;
-    y.advance = advance_of(body);
+    set_landing(x, s, body, step, y);
     y.margin = m.margin;
     y.foot = m.foot;
-    y.support = s;
-    y.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
-    y.broken = faults_.at(y.index);
-    y.replaced = step < params_.progress_eps;
     return true;
   }
   const std::size_t before = out.size();
@@ -158,13 +162,7 @@ bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, do
 bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& body, double step, int count,
                                     std::vector<HexState>& out, bool fault_tolerant) const {
   HexState next;
-  next.body = body;
-  next.support = s;
-  next.step = step;
-  next.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
-  next.broken = faults_.at(next.index);
-  next.replaced = step < params_.progress_eps;
-  next.advance = advance_of(next.body);
+  set_landing(x, s, body, step, next);
   const Vec2 back = -motion_direction(next.body);
 
   // Candidate footholds of each swing leg, best kinematic margin first.

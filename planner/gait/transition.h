@@ -217,6 +217,10 @@ private:
     double km_bound;  // m, an upper bound on km
   };
   void kinematic_margins(const HexState& x, std::array<double, kLegs>& km) const;
+  // The fields of a landing's result y from x that do not depend on the footholds: the
+  // body, support state, step, index (x's plus one), the legs broken at that index, the
+  // re-placement flag and the advance. The one place both land_at paths set them.
+  void set_landing(const HexState& x, LegMask s, const Vec2& body, double step, HexState& y) const;
   // land_at without the memo.
   bool land_uncached(const HexState& x, LegMask s, const Vec2& body, double step, int count, std::vector<HexState>& out,
                      bool fault_tolerant) const;
