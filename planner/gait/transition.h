@@ -104,9 +104,9 @@ public:
   // exactly AA ends there, and rounding must not decide whether it may stand.
   static constexpr double kMarginTolerance = 1e-9;
 
-  // land_at's memo holds up to 2^landing_memo_bits landings (64 bytes each; 0 to
-  // kMaxLandingMemoBits, else std::invalid_argument): by default 2^15, 2 MiB. It starts
-  // at 2^4 (1 KiB) and grows with the landings it misses.
+  // land_at's memo holds up to 2^landing_memo_bits landings (64 bytes each and a 2-byte
+  // tag; 0 to kMaxLandingMemoBits, else std::invalid_argument): by default 2^15, 2 MiB and
+  // 64 KiB of tags. It starts at 2^4 and grows with the landings it misses.
   static constexpr int kDefaultLandingMemoBits = 15, kMaxLandingMemoBits = 20;
   TransitionModel(const Robot& robot, const Terrain& terrain, const Params& params, const FaultSchedule& faults,
                   int landing_memo_bits = kDefaultLandingMemoBits);

@@ -81,7 +81,7 @@ double star_hull_margin_until(const Vec2* pts, int n, const Vec2& p, GiveUp&& gi
     }
   }
   double sm = std::numeric_limits<double>::infinity();
-  int k = std::clamp(first_edge, 0, m - 1);
+  int k = std::max(0, std::min(first_edge, m - 1));  // (no edge at all when n = 0: the loop does not run)
   for (int done = 0; done < m; ++done, k = k + 1 == m ? 0 : k + 1) {
     const Vec2& a = pts[idx[k]];
     const Vec2 e = pts[idx[k + 1 == m ? 0 : k + 1]] - a;
