@@ -482,7 +482,8 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
         km_sum += c.km;
       }
       const double mean_km = n_swing > 0 ? km_sum / n_swing : 0.0;
-      const bool hopeless = n_best == count && params_.w_km * mean_km + params_.w_sm * sm_bound <= best[count - 1].score;
+      const double km_term = params_.w_km * mean_km;  // the score's KM term (below)
+      const bool hopeless = n_best == count && km_term + params_.w_sm * sm_bound <= best[count - 1].score;
       if (hopeless && params_.w_km >= 0) {
         // Candidates come in non-increasing KM, and rounding is monotone, so every later
         // combination that agrees with this one before its last nonzero pick t (and has any
@@ -504,12 +505,12 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
           // A combination that cannot enter the winners may stop at any edge whose distance
           // already makes its score no better than the last winner's (the margin only falls
           // with more edges, and w_sm >= 0 keeps the score monotone in it).
-          const double km_term = 0.0 + params_.w_km * mean_km;  // the score below, before its SM term
+          // (0.0 + km_term: the score below with keeps_lift = 0, the same rounding.)
           const bool may_give_up = n_best == count && params_.w_sm >= 0;
           sm = feet_in_angular_order_
                    ? star_hull_margin_until(pts.data(), n, next.body,
                                             [&](double least) {
-                                              return may_give_up && km_term + params_.w_sm * least <= best[count - 1].score;
+                                              return may_give_up && 0.0 + km_term + params_.w_sm * least <= best[count - 1].score;
                                             },
                                             first_edge)
                    : hull_margin(pts.data(), n, next.body);
@@ -525,7 +526,7 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
         // A landing after which R cannot be lifted (SM' < BM_min) ranks after every one after
         // which it can (the penalty only lowers a score, so the bound above still holds).
         const double keeps_lift = next_lift < 0 || sm_score >= params_.bm_min - kMarginTolerance ? 0.0 : -kNoNextLift;
-        const double score = keeps_lift + params_.w_km * mean_km + params_.w_sm * sm_score;
+        const double score = keeps_lift + km_term + params_.w_sm * sm_score;
         // Insert into the sorted top list (strictly better moves ahead).
         int pos = n_best;
         while (pos > 0 && score > best[pos - 1].score) --pos;
