@@ -14,10 +14,23 @@
 namespace hexplan {
 
 namespace {
-std::uint64_t point_key(const Vec2& p) {
-  const auto qx = static_cast<std::int64_t>(std::llround(p.x() * 1e7));
-  const auto qy = static_cast<std::int64_t>(std::llround(p.y() * 1e7));
-  return static_cast<std::uint64_t>(qx) * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(qy);
+// Two footholds are the same point when they agree to 0.1 micrometre: the key is the
+// quantised pair itself, compared exactly (a hash of it, as before, merged distinct points:
+// 344 of the 6,426 of `flat`). The map's coordinates are bounded (map codec), far inside
+// the range where llround is defined.
+struct PointKey {
+  std::int64_t qx, qy;  // 1e-7 m units
+  bool operator==(const PointKey& o) const { return qx == o.qx && qy == o.qy; }
+};
+struct PointKeyHash {
+  std::size_t operator()(const PointKey& k) const {
+    std::uint64_t h = static_cast<std::uint64_t>(k.qx) * 0x9e3779b97f4a7c15ULL;
+    h ^= static_cast<std::uint64_t>(k.qy) + 0x7f4a7c159e3779b9ULL + (h << 6) + (h >> 2);
+    return static_cast<std::size_t>(h);
+  }
+};
+PointKey point_key(const Vec2& p) {
+  return {static_cast<std::int64_t>(std::llround(p.x() * 1e7)), static_cast<std::int64_t>(std::llround(p.y() * 1e7))};
 }
 
 constexpr double kShapeTol = 1e-9;   // Shape::contains' default tolerance, m
@@ -123,9 +136,9 @@ double region_work(const Shape& region, const std::vector<const Shape*>& holes, 
 
 Terrain::Terrain(MapSpec spec, const std::vector<Vec2>& start_pad) : spec_(std::move(spec)) {
   expand_random(spec_);
-  std::unordered_map<std::uint64_t, FootholdId> seen;
+  std::unordered_map<PointKey, FootholdId, PointKeyHash> seen;
   auto add = [&](const Vec2& p) {
-    const std::uint64_t key = point_key(p);
+    const PointKey key = point_key(p);
     auto it = seen.find(key);
     if (it != seen.end()) return it->second;
     if (points_.size() >= kMaxMapPoints)

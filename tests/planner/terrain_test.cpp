@@ -21,16 +21,13 @@ namespace {
 // then for each region the grid points in it (closed) and in no hole (open), columns outer,
 // then the start pad; coincident points kept once.
 std::vector<Vec2> reference_footholds(MapSpec m, const std::vector<Vec2>& pad) {
-  // Coincident points are kept once under the key Terrain uses (one hash word of the
-  // point quantized to 1e-7 m; note that distinct points can share it, e.g. (0.5, 0.5)
-  // and (-0.5, -0.5): a separate issue, reported, not what this test is about).
+  // Coincident points are kept once: the same point quantised to 1e-7 m.
   std::vector<Vec2> out;
-  std::set<std::uint64_t> seen;
+  std::set<std::pair<std::int64_t, std::int64_t>> seen;
   const auto add = [&](const Vec2& p) {
     const auto qx = static_cast<std::int64_t>(std::llround(p.x() * 1e7));
     const auto qy = static_cast<std::int64_t>(std::llround(p.y() * 1e7));
-    const std::uint64_t key = static_cast<std::uint64_t>(qx) * 0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(qy);
-    if (seen.insert(key).second) out.push_back(p);
+    if (seen.insert({qx, qy}).second) out.push_back(p);
   };
   for (const Vec2& p : m.points) add(p);
   const double res = m.resolution;
@@ -268,4 +265,33 @@ TEST(TerrainQuery, CollectInListsExactlyTheSectorsFootholdsInTheBox) {
     EXPECT_GT(listed_total, 1000);  // the sectors do hold points (not a vacuous comparison)
     EXPECT_GT(partial, 30);         // and the cutting boxes keep some of them
   }
+}
+
+TEST(TerrainKey, DistinctPointsAreNeverMergedAndCoincidentOnesAre) {
+  // The duplicate-point key is the quantised pair itself. The old key, one hash word
+  // (qx * K ^ qy), merged (0.5, 0.5) with (-0.5, -0.5) and 344 of the footholds of `flat`.
+  MapSpec m;
+  m.points = {Vec2(0.5, 0.5), Vec2(-0.5, -0.5), Vec2(0.5, 0.5), Vec2(0.5 + 4e-8, 0.5)};  // the last two: the first again
+  const Terrain t(m, {});
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t.foothold(0), Vec2(0.5, 0.5));
+  EXPECT_EQ(t.foothold(1), Vec2(-0.5, -0.5));
+
+  // `flat`: a 0.1 m grid over [-2, 10.5] x [-2.5, 2.5], 126 columns x 51 rows = 6,426
+  // points, plus the six nominal footholds of the start pad, none on the grid (their
+  // coordinates are +-0.93531, +-0.54 and 0, +-1.08: 1.08 is no multiple of 0.1, nor is
+  // 0.93531), so 6,432 footholds.
+  MapSpec flat;
+  flat.bounds = {-2, 10.5, -2.5, 2.5};
+  flat.resolution = 0.1;
+  Shape r;
+  r.min = Vec2(-2, -2.5);
+  r.max = Vec2(10.5, 2.5);
+  flat.regions.push_back(r);
+  std::vector<Vec2> pad;
+  for (int i = 0; i < 6; ++i) {
+    const double a = (30.0 + 60.0 * (i < 3 ? i : i - 6)) * M_PI / 180.0;  // L1 +30 ... L6 -30 deg
+    pad.push_back(1.08 * Vec2(std::cos(a), std::sin(a)));
+  }
+  EXPECT_EQ(Terrain(flat, pad).size(), 126u * 51u + 6u);
 }
