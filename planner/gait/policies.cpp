@@ -387,6 +387,12 @@ std::string TransitionModel::scheduled_step(const HexState& x, LegMask support, 
         << support_margin(x, support, x.body) << " m < BM_min " << params_.bm_min << " m";
     return msg.str();
   }
+  // The broken-leg rule (§7.3) holds for a schedule too: a scheduled support state that
+  // would lift only some of the broken legs still down makes the gait fail, and one that
+  // holds them all keeps the body still.
+  if (!apply_fault_rule(x, opt, /*loop_rule=*/false))
+    return "support state " + support_state_string(support) + " would lift only some of the broken legs still down (" +
+           leg_list(static_cast<LegMask>(x.broken & ground)) + ", §7.3)";
   auto& landed = scratch_states_;
   landed.clear();
   if (!land(x, opt, opt.max_step, 1, landed, /*fault_tolerant=*/false)) {

@@ -19,17 +19,24 @@ void TransitionModel::feasible_supports(const HexState& x, std::vector<SupportOp
   SupportOption o;
   for (LegMask s : support_state_table())
     if (evaluate_support(x, s, lines, ReverseEdge::Negated, loop_rule, o, sway)) out.push_back(o);
-  apply_fault_rule(x, out);
+  apply_fault_rule(x, out, loop_rule);
 }
 
-void TransitionModel::apply_fault_rule(const HexState& x, std::vector<SupportOption>& out) const {
+bool TransitionModel::apply_fault_rule(const HexState& x, SupportOption& o, bool loop_rule) const {
   const LegMask down = static_cast<LegMask>(x.broken & x.contact());
-  if (!down) return;
-  bool lift_all = false;
-  for (const SupportOption& o : out) lift_all = lift_all || !(o.support & down);
+  if (!(o.support & down)) return true;                   // lifts every broken leg still down (or none is)
+  if ((o.support & down) != down) return false;           // would lift only some of them
+  if (loop_rule && o.support == x.support) return false;  // the same s again, with the body still
+  // Every broken leg still down is a support leg: the body stays (a re-placement).
+  o.max_step = 0;
+  return true;
+}
+
+void TransitionModel::apply_fault_rule(const HexState& x, std::vector<SupportOption>& out, bool loop_rule) const {
+  if (!(x.broken & x.contact())) return;
   std::size_t n = 0;
-  for (const SupportOption& o : out)
-    if (lift_all ? !(o.support & down) : (o.support & down) == down) out[n++] = o;
+  for (SupportOption& o : out)
+    if (apply_fault_rule(x, o, loop_rule)) out[n++] = o;
   out.resize(n);
 }
 

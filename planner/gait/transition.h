@@ -304,9 +304,15 @@ private:
   // Whether every working leg that swings with support state s (not in s, not broken at x)
   // has a free foothold in its workspace with the body at `body` (§7.1).
   bool swing_legs_land(const HexState& x, LegMask s, const Vec2& body) const;
-  // The broken-leg rule (§7.3): the broken legs still on the ground are lifted together at
-  // the first transition that can lift them all; until then they are support legs.
-  void apply_fault_rule(const HexState& x, std::vector<SupportOption>& out) const;
+  // The broken-leg rule (§7.3): while broken legs stand on the ground the body does not
+  // move relative to them. A support state either holds none of them (it lifts them all
+  // together; its body move is the other legs'), or holds them all and keeps the body still
+  // (MS_s set to 0: only its swing legs move, a re-placement); one that would lift only
+  // some of them is not allowed, and with `loop_rule` neither is the one that reached x
+  // when it holds them (it would repeat x's re-placement). The one-option form returns
+  // false when o is not allowed.
+  bool apply_fault_rule(const HexState& x, SupportOption& o, bool loop_rule) const;
+  void apply_fault_rule(const HexState& x, std::vector<SupportOption>& out, bool loop_rule) const;
   double support_margin(const HexState& x, LegMask legs, const Vec2& at) const;
 
   const Robot& robot_;

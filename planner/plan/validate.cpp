@@ -120,8 +120,8 @@ std::vector<Violation> check_plan(const Plan& plan) {
       fail(step, -1, headings.size() > 1 ? "the body does not move along a heading of the sway set around the goal direction (§7.1)"
                                          : "the body does not move along the motion direction towards the goal (§6.2)");
     // Broken legs (§7.3): a leg broken before the transition is a support leg or is lifted
-    // for good; the broken legs still down are lifted together at the first transition
-    // that can lift them all.
+    // for good; while broken legs stand on the ground the body does not move relative to
+    // them: a transition lifts every one of them, or holds them all with the body still.
     const LegMask broken_a = faults.at(step - 1);
     const LegMask down_a = static_cast<LegMask>(broken_a & a.contact);
     for (int i = 0; i < kLegs; ++i)
@@ -130,13 +130,9 @@ std::vector<Violation> check_plan(const Plan& plan) {
     if (down_a && (s & down_a)) {
       if ((s & down_a) != down_a)
         fail(step, -1, "the transition lifts only some of the broken legs still down (" + leg_list(down_a) + ", §7.3)");
-      const LegMask others = static_cast<LegMask>(a.contact & ~down_a);
-      for (LegMask c : support_state_table())
-        if (!(c & ~others) && ground_margin(a, c, a.body) >= bm_min - tol) {
-          fail(step, -1, "broken legs " + leg_list(down_a) + " stay down although support state " +
-                             support_state_string(c) + " could lift them (§7.3)");
-          break;
-        }
+      if (d.norm() > tol)
+        fail(step, -1, "the body moves " + fmt(d.norm()) + " m while broken legs " + leg_list(static_cast<LegMask>(s & down_a)) +
+                           " carry it as support legs (§7.3: a broken leg on the ground keeps the body still)");
     }
     if (std::abs(d.norm() - b.step) > tol)
       fail(step, -1, "step " + fmt(b.step) + " m differs from the body displacement " + fmt(d.norm()) + " m");

@@ -73,6 +73,23 @@ int first_state_standing(const Plan& plan, int leg, std::size_t from) {
   return -1;
 }
 
+// docs/model.md §7.3 on a plan, for a leg broken in state k: while it stands on the ground
+// every transition whose support holds it keeps the body exactly still; it is lifted at
+// some transition after k and stays up from there.
+void expect_broken_leg_rule(const Plan& plan, int leg, int k) {
+  int lifted = -1;
+  for (std::size_t i = static_cast<std::size_t>(k) + 1; i < plan.states.size(); ++i) {
+    if (lifted < 0 && has_leg(plan.states[i - 1].contact, leg) && has_leg(*plan.states[i].support, leg)) {
+      EXPECT_EQ(plan.states[i].body, plan.states[i - 1].body) << "transition " << i;
+    }
+    if (lifted < 0 && !has_leg(plan.states[i].contact, leg)) lifted = static_cast<int>(i);
+    if (lifted >= 0) {
+      EXPECT_FALSE(has_leg(plan.states[i].contact, leg)) << "state " << i;
+    }
+  }
+  EXPECT_GT(lifted, k) << "L" << leg + 1 << " is never lifted";
+}
+
 }  // namespace
 
 TEST(Presets, PaperIsTheDefaultStructAndExtendedTurnsOnTheThreeExtensions) {
@@ -184,8 +201,10 @@ TEST(Replacement, L1AndL6BrokenStandingReplaceL2AndL5ThenLiftBoth) {
   std::vector<SupportOption> options;
   model.feasible_supports(x0, options);
   ASSERT_FALSE(options.empty());
-  for (const SupportOption& o : options)
+  for (const SupportOption& o : options) {  // they carry the body, which stays still (§7.3)
     EXPECT_EQ(o.support & (L(1) | L(6)), L(1) | L(6)) << support_state_string(o.support);
+    EXPECT_EQ(o.max_step, 0.0) << support_state_string(o.support);
+  }
   const SupportOption* rect = find_option(options, static_cast<LegMask>(L(1) | L(3) | L(4) | L(6)));
   ASSERT_NE(rect, nullptr);
   EXPECT_NEAR(rect->cog_margin, 0.54, 1e-9);
@@ -201,7 +220,16 @@ TEST(Replacement, L1AndL6BrokenStandingReplaceL2AndL5ThenLiftBoth) {
   EXPECT_GT(model.foot_position(*replaced, 4).x(), 0.05);
   model.feasible_supports(*replaced, options);
   ASSERT_FALSE(options.empty());
-  for (const SupportOption& o : options) EXPECT_EQ(o.support & (L(1) | L(6)), 0) << support_state_string(o.support);
+  // Now L1 and L6 can be lifted together (and with them down, the body still stays).
+  bool lifts_both = false;
+  for (const SupportOption& o : options) {
+    lifts_both = lifts_both || (o.support & (L(1) | L(6))) == 0;
+    if (o.support & (L(1) | L(6))) {
+      EXPECT_EQ(o.support & (L(1) | L(6)), L(1) | L(6)) << support_state_string(o.support);
+      EXPECT_EQ(o.max_step, 0.0) << support_state_string(o.support);
+    }
+  }
+  EXPECT_TRUE(lifts_both);
 
   // At most one re-placement between body moves: from there, a transition that keeps the
   // body only comes from a support state that cannot move it (MS < progress_eps).
@@ -221,11 +249,11 @@ TEST(Replacement, L1AndL6BrokenStandingReplaceL2AndL5ThenLiftBoth) {
   EXPECT_NE(paper.result.reason.find("cannot stand"), std::string::npos) << paper.result.reason;
 }
 
-TEST(MidWalkFault, ASupportLegIsLiftedAtTheFirstTransitionThatCanAndNeverLandsAgain) {
+TEST(MidWalkFault, ASupportLegThatBreaksHoldsTheBodyStillUntilLiftedAndNeverLandsAgain) {
   // The free gait on flat ground, healthy; L3 breaks at the first step k >= 3 where it
   // stands. Before k nothing changes (the schedule has not struck). At state k, L1 L2 L4
   // L5 L6 hold the COG (every foot in its workspace around the body: checked below from
-  // the plan itself); then the rule lifts L3 at transition k+1 and it stays up.
+  // the plan itself), so it can be lifted; until it is, the body stays still (§7.3).
   const MapSpec flat = io::load_map("flat");
   const Plan healthy = make_plan(request(flat, preset_params("extended"), {}));
   ASSERT_EQ(healthy.result.status, PlanStatus::Goal);
@@ -245,11 +273,11 @@ TEST(MidWalkFault, ASupportLegIsLiftedAtTheFirstTransitionThatCanAndNeverLandsAg
     if (i != 2 && has_leg(plan.states[k].contact, i)) pts[n++] = plan.states[k].feet[i];
   const bool can_lift = hull_margin(pts.data(), n, plan.states[k].body) >= plan.params.bm_min;
   ASSERT_TRUE(can_lift);
-  for (std::size_t i = k + 1; i < plan.states.size(); ++i) EXPECT_FALSE(has_leg(plan.states[i].contact, 2)) << i;
+  expect_broken_leg_rule(plan, 2, k);
   EXPECT_EQ(violations_text(check_plan(plan)), "");
   EXPECT_EQ(plan.faults.step[2], k);
 
-  // A plan in which L3 lands again, or stays down although it could be lifted, is invalid.
+  // A plan in which L3 lands again, or carries a moving body, is invalid.
   Plan lands = plan;
   const std::size_t last = lands.states.size() - 1;
   lands.states[last].contact |= L(3);
@@ -258,7 +286,7 @@ TEST(MidWalkFault, ASupportLegIsLiftedAtTheFirstTransitionThatCanAndNeverLandsAg
   Plan late = plan;
   late.faults.step[2] = k - 1;  // broken at state k-1: transition k either kept it down or landed it
   const std::string v = violations_text(check_plan(late));
-  EXPECT_TRUE(v.find("stay down although support state") != std::string::npos ||
+  EXPECT_TRUE(v.find("while broken legs L3 carry it as support legs") != std::string::npos ||
               v.find("broken leg lands after its fault step") != std::string::npos)
       << v;
 }
@@ -327,7 +355,7 @@ TEST(ContinuePlan, ReplanFromStepKWithASupportLegBrokenKeepsStates0ToKAndPassesT
     ASSERT_GT(static_cast<int>(cont.states.size()), k + 1) << cont.result.reason;
     for (int i = 0; i <= k; ++i) expect_same_state(cont.states[i], healthy.states[i], i);
     EXPECT_TRUE(has_leg(cont.states[k].contact, 2));  // broken at k while standing on it
-    for (std::size_t i = k + 1; i < cont.states.size(); ++i) EXPECT_FALSE(has_leg(cont.states[i].contact, 2)) << i;
+    expect_broken_leg_rule(cont, 2, k);
     EXPECT_EQ(cont.faults.step[2], k);
     EXPECT_EQ(cont.faults.ever(), L(3));
     EXPECT_EQ(violations_text(check_plan(cont)), "");
@@ -482,7 +510,7 @@ TEST(FreeGait, WithARearLegBrokenTheLookAheadWalksFlatGroundToTheGoal) {
   // the only rear leg left, reaches the back of its workspace with L2 and L5 in front of the
   // COG, so it can be neither lifted nor carried on). The look-ahead must reach the goal
   // (8 m), with a plan that passes the check, and L3/L4 never lands (broken at the start,
-  // standing: lifted at the first transition that can).
+  // standing: it holds a body that stands still until it is lifted).
   const MapSpec flat = io::load_map("flat");
   for (int leg : {3, 4}) {
     SCOPED_TRACE("L" + std::to_string(leg));
@@ -491,7 +519,7 @@ TEST(FreeGait, WithARearLegBrokenTheLookAheadWalksFlatGroundToTheGoal) {
     EXPECT_GE(plan.result.advance, 8.0 - 1e-9);
     EXPECT_EQ(violations_text(check_plan(plan)), "");
     ASSERT_GE(plan.states.size(), 3u);
-    for (std::size_t i = 2; i < plan.states.size(); ++i) EXPECT_FALSE(has_leg(plan.states[i].contact, leg - 1)) << i;
+    expect_broken_leg_rule(plan, leg - 1, 0);
   }
 }
 
@@ -571,6 +599,99 @@ TEST(Crippled, ABrokenLegAndAHeldUpNeighbourLeaveALegThatCanNeverSwing) {
         if (has_leg(static_cast<LegMask>(c.broken | c.held), i)) x.foot[i] = kNoFoothold;
       // The paper preset's search never uses it: false there.
       EXPECT_EQ(model.crippled(x), std::string(preset) == "extended" && c.crippled);
+    }
+  }
+}
+
+namespace {
+// A plan of one transition on `flat` (extended preset, every leg broken while the robot
+// stands): the body moves `dx` along +x (the goal direction) on all six feet, which stay at
+// their start footholds.
+Plan six_broken_legs_carry(double dx) {
+  Plan plan;
+  plan.method = Method::FreeGait;
+  plan.params = preset_params("extended");
+  plan.robot = io::load_robot("elspider");
+  plan.map = io::load_map("flat");
+  plan.broken = kAllLegs;
+  plan.faults = FaultSchedule::from_mask(kAllLegs);
+  const Robot robot(plan.robot);
+  StateRecord start;
+  for (int i = 0; i < kLegs; ++i) start.feet[i] = robot.nominal_foothold(i, Vec2::Zero(), 0.0);
+  start.contact = kAllLegs;
+  // The start pad is the regular hexagon of radius 1.08 m: its edges lie 1.08 cos 30 deg
+  // = 0.93531 m from the COG.
+  start.margin = 1.08 * std::cos(M_PI / 6);
+  StateRecord moved = start;
+  moved.body = Vec2(dx, 0);
+  moved.support = kAllLegs;
+  moved.step = dx;
+  // Moving along +x, the front edge L1-L6 (x = 0.93531) comes nearest: 0.93531 - dx (the
+  // oblique edges lose only dx cos 60 deg).
+  moved.margin = 1.08 * std::cos(M_PI / 6) - dx;
+  plan.states = {start, moved};
+  return plan;
+}
+}  // namespace
+
+TEST(BrokenLegRule, ABodyThatMovesOnBrokenSupportLegsIsRejected) {
+  // docs/model.md §7.3: a broken leg on the ground keeps its shape, so the body cannot move
+  // relative to its planted foot. The rule as first specified let the broken legs carry a
+  // moving body until some support state could lift them all; with all six broken none
+  // can, so this plan passed `hexplan check` before. Every other invariant holds: the feet
+  // stay in their workspaces over 0.1 m (the nominal foot has 0.5 m of reach either way),
+  // the margin 0.83531 m is far above BM_min, the step is not null.
+  const Plan plan = six_broken_legs_carry(0.1);
+  const std::vector<Violation> v = check_plan(plan);
+  ASSERT_EQ(v.size(), 1u) << violations_text(v);
+  EXPECT_EQ(v[0].step, 1);
+  EXPECT_NE(v[0].message.find("the body moves 0.1"), std::string::npos) << v[0].message;
+  EXPECT_NE(v[0].message.find("L1, L2, L3, L4, L5, L6"), std::string::npos) << v[0].message;
+}
+
+TEST(BrokenLegRule, SixBrokenLegsOrAnAdjacentPairStandingNeverMoveTheBodyOnThem) {
+  // With every leg broken no support state can lift them all (none has three legs left),
+  // and with the body still on six feet nothing else can move: no action exists, so each
+  // method stops at step 0. With L1+L2 broken standing, any transition whose support
+  // holds L1 or L2 keeps the body exactly where it was, in every method's plan.
+  const MapSpec flat = io::load_map("flat");
+  for (Method method : {Method::FreeGait, Method::SlidingMcts, Method::FastMctsExpert, Method::Tripod, Method::Wave}) {
+    SCOPED_TRACE(method_info(method).name);
+    const Plan all = make_plan(request(flat, preset_params("extended"), FaultSchedule::from_mask(kAllLegs), method));
+    EXPECT_EQ(all.result.steps, 0) << all.result.reason;
+    EXPECT_EQ(all.result.status, PlanStatus::Stuck);
+    const LegMask pair = static_cast<LegMask>(L(1) | L(2));
+    const Plan adjacent = make_plan(request(flat, preset_params("extended"), FaultSchedule::from_mask(pair), method));
+    EXPECT_EQ(violations_text(check_plan(adjacent)), "");
+    for (std::size_t i = 1; i < adjacent.states.size(); ++i)
+      if (*adjacent.states[i].support & adjacent.states[i - 1].contact & pair) {
+        EXPECT_EQ(adjacent.states[i].body, adjacent.states[i - 1].body) << "transition " << i;
+      }
+  }
+}
+
+TEST(BrokenLegRule, EachLegBreakingMidWalkStaysDownOnlyWithTheBodyStill) {
+  // Each leg in turn breaks at state 4 of the free gait on flat ground. From there, a
+  // transition whose support state holds it keeps the body still; once lifted it never
+  // lands again; the plan passes the check.
+  const MapSpec flat = io::load_map("flat");
+  for (int leg = 0; leg < kLegs; ++leg) {
+    SCOPED_TRACE("L" + std::to_string(leg + 1));
+    FaultSchedule faults;
+    faults.step[leg] = 4;
+    const Plan plan = make_plan(request(flat, preset_params("extended"), faults));
+    ASSERT_GT(plan.states.size(), 5u);
+    EXPECT_EQ(violations_text(check_plan(plan)), "");
+    bool lifted = false;
+    for (std::size_t i = 5; i < plan.states.size(); ++i) {
+      const bool was_down = has_leg(plan.states[i - 1].contact, leg);
+      if (was_down && has_leg(*plan.states[i].support, leg)) {
+        EXPECT_EQ(plan.states[i].body, plan.states[i - 1].body) << i;
+      }
+      lifted = lifted || !has_leg(plan.states[i].contact, leg);
+      if (lifted) {
+        EXPECT_FALSE(has_leg(plan.states[i].contact, leg)) << i;
+      }
     }
   }
 }
