@@ -28,6 +28,7 @@ Params preset_params(std::string_view name) {
     p.sway_step_deg = 30;
     p.replacement = 1;
     p.fault_standing = 1;
+    p.foothold_cell = 0.1;  // docs/model.md §6.3: the kept candidates spread over the workspace
     p.n_sim_steps = 6;  // docs/model.md §9: shorter random rollouts score the sway moves better
     return p;
   }
@@ -43,6 +44,7 @@ const std::vector<ParamInfo>& param_registry() {
       HEXPLAN_PARAM(w_km, "", "all", "Foothold choice weight of the swing legs' mean kinematic margin (ω_L).", 0.0, 10.0, false),
       HEXPLAN_PARAM(w_sm, "", "all", "Foothold choice weight of the stability margin after landing (ω_M).", 0.0, 10.0, false),
       HEXPLAN_PARAM(foothold_top_k, "count", "all", "Candidates kept per swing leg (best kinematic margin) when the combinations exceed 64.", 1, 16, true),
+      HEXPLAN_PARAM(foothold_cell, "m", "all", "With the top k: at most one candidate per cell of a grid of this size, the cell's best, so that the kept candidates spread over the workspace whatever the map's density (0: off, the paper).", 0.0, 1.0, false),
       HEXPLAN_PARAM(footholds_per_action, "count", "mcts methods", "Distinct foothold combinations per (support state, step) in the MCTS action space (the paper keeps 1).", 1, 8, true),
       HEXPLAN_PARAM(n_stop, "count", "all", "Consecutive transitions without progress that make a run stuck (N_stop).", 1, 100, true),
       HEXPLAN_PARAM(step_cap, "count", "all", "Committed transitions before a run stops with status budget.", 1, 10000, true),
@@ -61,7 +63,7 @@ const std::vector<ParamInfo>& param_registry() {
       HEXPLAN_PARAM(sway_max_deg, "deg", "all", "Body sway: the largest heading of the body motion off the goal direction (0: straight to the goal, the paper).", 0.0, 90.0, false),
       HEXPLAN_PARAM(sway_step_deg, "deg", "all", "Body sway: spacing of the heading set {0, +-step, +-2 step, ... up to sway_max_deg} (at most 13 headings).", 15.0, 90.0, false),
       HEXPLAN_PARAM(replacement, "count", "mcts methods", "1: re-placement moves (the body stays, swing legs land at footholds that score better); 0: the paper.", 0, 1, true),
-      HEXPLAN_PARAM(fault_standing, "count", "all", "1: a leg broken at step k stays down and carries load until the first transition that can lift it; 0: up from the start (the paper).", 0, 1, true),
+      HEXPLAN_PARAM(fault_standing, "count", "all", "1: a leg broken at step k stays down, carrying a body that stands still, until a transition lifts it; 0: up from the start (the paper).", 0, 1, true),
   };
   return registry;
 }

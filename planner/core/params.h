@@ -27,6 +27,7 @@ struct Params {
   double w_km = 0.7;              // ω_L, weight of the swing legs' mean kinematic margin
   double w_sm = 0.3;              // ω_M, weight of the stability margin after landing
   int foothold_top_k = 4;         // candidates kept per swing leg when the product exceeds 64
+  double foothold_cell = 0;       // m, with the top k: at most one candidate per cell of this grid (0: off)
   int footholds_per_action = 1;   // distinct foothold combinations per (support state, step)
   // Shared stop rules
   int n_stop = 5;       // consecutive no-progress transitions that make a run stuck

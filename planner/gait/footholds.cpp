@@ -252,24 +252,58 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
     if (na != nb) return na < nb;
     return pa.x() != pb.x() ? pa.x() < pb.x() : pa.y() < pb.y();
   };
-  // Puts the best `keep` (<= 16, <= its size) of leg i's candidates first, in order, with
-  // their exact KM, by insertion: a candidate whose KM bound is below the last kept KM
-  // cannot enter (it is worse by KM), so its exact KM is never needed.
+  // Puts the best `keep` (<= 16) of leg i's candidates first, in order, with their exact KM,
+  // by insertion, and returns how many it kept (keep, or fewer when the leg has fewer): a
+  // candidate whose KM bound is below the last kept KM cannot enter (it is worse by KM), so
+  // its exact KM is never needed. With a foothold cell c > 0 (docs/model.md §6.3) at most
+  // one candidate of each cell of the c-grid is kept, the best of that cell: the kept ones
+  // are the best `keep` of the cells' best. (A skipped candidate cannot be its cell's best
+  // among the kept either: every kept one has a KM at least the last kept KM.)
+  const double cell = params_.foothold_cell;
+  using Cell = std::array<std::int64_t, 2>;
+  const auto cell_of = [&](FootholdId id) {
+    const Vec2& p = terrain_.foothold(id);  // cells centred on the multiples of c
+    return Cell{static_cast<std::int64_t>(std::floor(p.x() / cell + 0.5)),
+                static_cast<std::int64_t>(std::floor(p.y() / cell + 0.5))};
+  };
   const auto keep_best = [&](int i, int keep) {
     auto& cand = scratch_candidates_[i];
     const AnnularSector& ws = sectors[i];
     nominal = next.body + nominal_offset_[i];
     std::array<Candidate, 16> top;
+    std::array<Cell, 16> top_cell;
     int n_top = 0;
     for (Candidate& c : cand) {
       if (n_top == keep && c.km_bound < top[keep - 1].km) continue;
       c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
+      int pos;
+      Cell cc{};
+      if (cell > 0) {
+        cc = cell_of(c.id);
+        int same = -1;
+        for (int j = 0; j < n_top && same < 0; ++j)
+          if (top_cell[j] == cc) same = j;
+        if (same >= 0) {  // its cell is kept: c replaces that one if better (and moves up)
+          if (!better(c, top[same])) continue;
+          for (pos = same; pos > 0 && better(c, top[pos - 1]); --pos) {
+            top[pos] = top[pos - 1];
+            top_cell[pos] = top_cell[pos - 1];
+          }
+          top[pos] = c;
+          top_cell[pos] = cc;
+          continue;
+        }
+      }
       if (n_top == keep && !better(c, top[keep - 1])) continue;
-      int pos = n_top < keep ? n_top++ : keep - 1;
-      for (; pos > 0 && better(c, top[pos - 1]); --pos) top[pos] = top[pos - 1];
+      for (pos = n_top < keep ? n_top++ : keep - 1; pos > 0 && better(c, top[pos - 1]); --pos) {
+        top[pos] = top[pos - 1];
+        top_cell[pos] = top_cell[pos - 1];
+      }
       top[pos] = c;
+      top_cell[pos] = cc;
     }
-    std::copy(top.begin(), top.begin() + keep, cand.begin());
+    std::copy(top.begin(), top.begin() + n_top, cand.begin());
+    return n_top;
   };
   // The window walk, when two or more legs are placed (so that the top-k rule of §6.3 may
   // apply): leg i reads only the footholds whose KM bound reaches window_km_[i], and keeps
@@ -289,7 +323,9 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
   const int top_k = params_.foothold_top_k;
   const int n_place = leg_count(to_place);
   const bool try_window = n_place >= 2 && top_k >= 1 && top_k <= kWindowTarget;
-  const bool try_single = n_place == 1 && top_k >= 1 && top_k <= kWindowTarget && params_.w_km > 0;
+  // (The single window's proof is stated for the top k by KM alone: with foothold cells the
+  // leg is walked in whole.)
+  const bool try_single = n_place == 1 && top_k >= 1 && top_k <= kWindowTarget && params_.w_km > 0 && cell <= 0;
   LegMask windowed = 0;  // legs whose top k came through the window
   int single = -1, single_read = 0;  // the leg read through the single window, and how many it read
   // The threshold's moves: after a window that stood, towards kWindowTarget..2 kWindowTarget
@@ -308,8 +344,7 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
       gather(i, floor);
       const int read = static_cast<int>(cand.size());
       if (read >= top_k) {
-        keep_best(i, top_k);
-        if (cand[static_cast<std::size_t>(top_k - 1)].km >= floor) {
+        if (keep_best(i, top_k) == top_k && cand[static_cast<std::size_t>(top_k - 1)].km >= floor) {
           windowed |= leg_bit(i);
           window_stood(floor, read);
           continue;
@@ -396,6 +431,11 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
         ordered[k] = size[k];
         continue;
       }
+      if (product > kExhaustiveCombinations && cell > 0) {  // the top k of the cells' best
+        size[k] = keep_best(swing[k], size[k]);
+        ordered[k] = size[k];
+        continue;
+      }
       if (size[k] == n || size[k] > 16) {
         for (Candidate& c : cand) c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
         if (size[k] < n) {
@@ -451,7 +491,7 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
     // With sway (the extended model, docs/model.md §6.3/§7.2) and four or five feet on the
     // ground after landing, the margin term is taken in the polygon that will carry the COG
     // when the next leg lifts: the feet on the ground after landing without R, the support leg of least KM along MD at the new pose (a broken leg
-    // still on the ground first: it lifts at the first chance, §7.3). The recorded margin is
+    // still on the ground first: it is the next to lift, §7.3). The recorded margin is
     // still SM over every foot on the ground.
     next_lift = -1;
     if (headings_.size() > 1 && leg_count(down) > 3 && leg_count(down) < kLegs) {

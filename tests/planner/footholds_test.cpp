@@ -258,6 +258,7 @@ struct Scored {
 // docs/model.md §6.3-§6.4 read literally: the candidates of each swing leg (free terrain
 // points in its sector at the new pose, by a scan of every point), sorted by KM (desc),
 // nominal distance, x, y; above 64 combinations the first foothold_top_k of each; every
+// (with foothold_cell c > 0: the first foothold_top_k of the first of each cell of the c-grid); every
 // combination of distinct points scored 0.7 mean KM + 0.3 SM over all feet on the ground;
 // the best `count`, ties in enumeration order (the last swing leg fastest). A leg with no
 // candidate is held up; a broken leg stays up. Empty: no combination.
@@ -304,7 +305,22 @@ std::vector<Scored> brute_land(const Robot& robot, const Terrain& terrain, const
   for (const auto& c : cand) product *= static_cast<double>(c.size());
   if (top_k) *top_k = product > 64;
   if (product > 64)
-    for (auto& c : cand) c.resize(std::min<std::size_t>(c.size(), static_cast<std::size_t>(params.foothold_top_k)));
+    for (auto& c : cand) {
+      if (params.foothold_cell > 0) {  // the first (best) of each cell of the c-grid, cells centred on multiples of c
+        std::vector<Cand> best_of_cell;
+        std::vector<std::pair<long long, long long>> cells;
+        for (const Cand& a : c) {
+          const Vec2& p = terrain.foothold(a.id);
+          const std::pair<long long, long long> cell{static_cast<long long>(std::floor(p.x() / params.foothold_cell + 0.5)),
+                                                     static_cast<long long>(std::floor(p.y() / params.foothold_cell + 0.5))};
+          if (std::find(cells.begin(), cells.end(), cell) != cells.end()) continue;
+          cells.push_back(cell);
+          best_of_cell.push_back(a);
+        }
+        c = std::move(best_of_cell);
+      }
+      c.resize(std::min<std::size_t>(c.size(), static_cast<std::size_t>(params.foothold_top_k)));
+    }
   std::vector<Scored> all;
   std::vector<std::size_t> pick(legs.size(), 0);
   while (true) {
