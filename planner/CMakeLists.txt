@@ -6,6 +6,7 @@ add_library(hexplan_planner STATIC
   robot/robot.cpp
   terrain/map_spec.cpp
   terrain/terrain.cpp
+  terrain/families.cpp
   gait/support_state.cpp
   gait/transition.cpp
   gait/support_states.cpp
@@ -16,6 +17,7 @@ add_library(hexplan_planner STATIC
   gait/stance.cpp
   plan/planner.cpp
   plan/validate.cpp
+  plan/fault_proof.cpp
   search/stop.cpp
   plan/gait_chart.cpp
 )

@@ -8,6 +8,7 @@ add_executable(planner_tests
   planner/methods_test.cpp
   planner/faults_test.cpp
   planner/terrain_test.cpp
+  planner/families_test.cpp
   planner/rules_test.cpp
   planner/footholds_test.cpp
   planner/policy_test.cpp

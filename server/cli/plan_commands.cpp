@@ -4,7 +4,9 @@
 #include "io/files.h"
 #include "plan/planner.h"
 #include "plan/validate.h"
+#include "terrain/families.h"
 
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 
@@ -61,10 +63,40 @@ int plan_command(const Argv& argv) {
   return 0;
 }
 
+namespace {
+
+// hexplan map family NAME --seed S: a map of a terrain family (docs/families.md), points and
+// regions listed, so that it loads with `hexplan plan --map FILE` as it is.
+int map_family(const Args& args) {
+  const std::vector<std::string> names = family_names();
+  std::string known;
+  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+  if (args.positionals().size() != 2)
+    throw io::InputError("map family", "expects one family name: hexplan map family NAME --seed S (families: " + known + ")");
+  if (args.has("count")) throw io::InputError("--count", "is not an option of `map family` (the seed draws the count)");
+  if (!args.has("seed")) throw io::InputError("--seed", "is required (a whole number in [0, " + std::to_string(INT64_MAX) + "])");
+  const std::string family = args.positionals()[1];
+  if (family_summary(family).empty())
+    throw io::InputError("family", "unknown terrain family \"" + family + "\" (known: " + known + ")");
+  const std::uint64_t seed = args.get_seed("seed", 1);
+  MapSpec m = make_family_map(family, seed);
+  if (args.has("name")) {
+    if (!io::valid_map_name(args.get("name")))
+      throw io::InputError("--name", "must be 1-64 characters of A-Z, a-z, 0-9, _ and -, not starting with -, got \"" +
+                                         args.get("name") + "\"");
+    m.name = args.get("name");
+  }
+  write_output(args.get("out"), io::map_to_json(m).dump(1) + "\n");
+  return 0;
+}
+
+}  // namespace
+
 int map_command(const Argv& argv) {
   const Args args(argv, {"count", "seed", "name", "out"});
+  if (!args.positionals().empty() && args.positionals()[0] == "family") return map_family(args);
   if (args.positionals().size() != 1 || args.positionals()[0] != "random")
-    throw io::InputError("map", "the only map generator is `hexplan map random --count N --seed S`");
+    throw io::InputError("map", "the map generators are `hexplan map random --count N --seed S` and `hexplan map family NAME --seed S`");
   MapSpec m;
   const int count = static_cast<int>(args.get_int("count", 300, 0, io::kMaxRandomCount));
   const std::uint64_t seed = args.get_seed("seed", 1);

@@ -250,3 +250,94 @@ TEST(Cli, FaultsSavesEveryPlanAndEachPassesCheck) {
   EXPECT_NE(md.find("Every one of the 21 plans (in plans/) passes `hexplan check`."), std::string::npos) << md;
   std::filesystem::remove_all(dir);
 }
+
+TEST(Cli, MapFamilyIsReproducibleAndLoadsWithPlan) {
+  const std::string dir = tmp("map-family");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string file = dir + "/rotated.json";
+  const Result a = run("map family rotated --seed 12 --out " + file);
+  ASSERT_EQ(a.code, 0) << a.out;
+  const Result b = run("map family rotated --seed 12");  // stdout: the same text
+  ASSERT_EQ(b.code, 0);
+  EXPECT_EQ(hexplan::io::read_file(file), b.out);
+  const auto j = hexplan::io::parse_json(b.out);
+  EXPECT_EQ(j["name"], "family-rotated-seed12");
+  EXPECT_FALSE(j["points"].empty());
+  EXPECT_FALSE(j.contains("random"));
+  const Result p = run("plan --map " + file + " --method free-gait --out " + dir + "/plan.json");
+  ASSERT_EQ(p.code, 0) << p.out;
+  EXPECT_EQ(hexplan::io::parse_json(hexplan::io::read_file(dir + "/plan.json"))["map"]["name"], "family-rotated-seed12");
+  EXPECT_EQ(run("check " + dir + "/plan.json").code, 0);
+  // --name renames it; a region family (rubble: a grid with holes) loads as well.
+  const Result n = run("map family rubble --seed 3 --name my-rubble --out " + dir + "/rubble.json");
+  ASSERT_EQ(n.code, 0) << n.out;
+  const Result q = run("plan --map " + dir + "/rubble.json --method free-gait --out " + dir + "/rubble-plan.json");
+  ASSERT_EQ(q.code, 0) << q.out;
+  EXPECT_EQ(hexplan::io::parse_json(hexplan::io::read_file(dir + "/rubble-plan.json"))["map"]["name"], "my-rubble");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Cli, MapFamilyAndFaultsFamilyRefuseBadInputWithExitTwo) {
+  struct Case {
+    std::string args, message;
+  } cases[] = {
+      {"map family lava --seed 1", "hexplan map: family: unknown terrain family \"lava\" (known: flat, jittered, rotated, "
+                                   "hexagonal, dense-random, stepping-stones, rubble)"},
+      {"map family flat --seed -3", "hexplan map: --seed: must be in [0, 9223372036854775807], got -3"},
+      {"map family flat --seed x1", "hexplan map: --seed: must be a whole number, got \"x1\""},
+      {"map family flat", "hexplan map: --seed: is required"},
+      {"map family flat --seed 1 --count 5", "hexplan map: --count: is not an option of `map family`"},
+      {"map family flat --seed 1 --name a/b", "hexplan map: --name: must be 1-64 characters"},
+      {"faults --family flat --maps flat", "hexplan faults: --family: and --maps exclude each other"},
+      {"faults --family lava --count 1", "hexplan faults: --family: unknown terrain family \"lava\" (known: flat,"},
+      {"faults --family flat,flat", "hexplan faults: --family: \"flat\" is listed twice"},
+      {"faults --count 2", "hexplan faults: --count: needs --family"},
+      {"faults --family flat --count 0", "hexplan faults: --count: must be in [1, 10000], got 0"},
+      {"faults --family flat --sets singles,triples", "hexplan faults: --sets: unknown fault set \"triples\""},
+      {"faults --family flat --fault-steps 9-3", "hexplan faults: --fault-steps: range \"9-3\" ends before it starts"},
+      {"faults --family flat --fault-steps 1,x", "hexplan faults: --fault-steps: expects steps K in [0, 10000]"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
+    EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+  }
+}
+
+TEST(Cli, FaultsOverAFamilyWritesItsTablesAndClassifiesEachRun) {
+  // One flat map, free gait, planner seed 1, only the healthy robot: 1 x 1 x 1 x 1 = 1 run.
+  const std::filesystem::path out = tmp("faults-family");
+  std::filesystem::remove_all(out);
+  const Result r = run("faults --family flat --count 1 --sets none --methods free-gait --out " + out.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("## Per family\n"), std::string::npos) << r.out;  // the tables, on stdout
+  EXPECT_NE(r.out.find("## Per family and method\n"), std::string::npos) << r.out;
+  const std::string plan = "plans/family-flat-seed1-free-gait-none-s1.json";
+  ASSERT_TRUE(std::filesystem::exists(out / plan));
+  EXPECT_EQ(run("check " + (out / plan).string()).code, 0);
+
+  const std::string csv = hexplan::io::read_file((out / "families.csv").string());
+  std::istringstream lines(csv);
+  std::string header, row, extra;
+  ASSERT_TRUE(std::getline(lines, header));
+  ASSERT_TRUE(std::getline(lines, row));
+  EXPECT_FALSE(std::getline(lines, extra)) << extra;  // exactly one run
+  EXPECT_EQ(header.substr(0, 48), "family,map,terrain_seed,method,seed,preset,fault");
+  EXPECT_EQ(row.rfind("flat,family-flat-seed1,1,free-gait,1,extended,none,,", 0), 0u) << row;
+  // The healthy robot is its own reference: it reaches the goal (class goal) or it does not
+  // (healthy-fails); it can never be impossible or the planner's.
+  const bool reached = row.find(",true,") != std::string::npos;
+  EXPECT_NE(row.find(reached ? ",goal,\"\"," : ",healthy-fails,\"\","), std::string::npos) << row;
+  EXPECT_EQ(row.substr(row.size() - 8), ",\"valid\"") << row;
+
+  const std::string md = hexplan::io::read_file((out / "families.md").string());
+  const std::string family_row = std::string("| flat | 1 | 1 | ") + (reached ? "1 | 100% | 0 |" : "0 | 0% | 1 |") + " 0 | 0 |";
+  EXPECT_NE(md.find(family_row), std::string::npos) << family_row << "\n" << md;
+  EXPECT_NE(md.find("| none | " + std::string(reached ? "1/1" : "0/1") + " |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Every one of the 1 plans (in plans/) passes `hexplan check`."), std::string::npos) << md;
+  const std::string summary = hexplan::io::read_file((out / "families-summary.csv").string());
+  EXPECT_NE(summary.find(std::string("\nflat,free-gait,1,1,") + (reached ? "1,1.0000," : "0,0.0000,")), std::string::npos)
+      << summary;
+  std::filesystem::remove_all(out);
+}
