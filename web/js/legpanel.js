@@ -40,7 +40,7 @@ export function installLegPanel(ctx) {
     const usable = LEGS - app.broken.size;
     if (usable < 3) message(`Impossible: ${problem}. The server will refuse this run.`, 'error');
     else if (problem) message(problem, 'info');
-    else message(app.broken.size ? `Broken: ${[...app.broken].sort().map((l) => 'L' + l).join(', ')} (lifted as soon as it can be, never lands again).` : '', 'info');
+    else message(app.broken.size ? `Broken: ${[...app.broken].sort().map((l) => 'L' + l).join(', ')} (holds the body still while it stands, never lands again once lifted).` : '', 'info');
     view.invalidate();
   }
 

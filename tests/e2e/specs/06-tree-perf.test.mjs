@@ -13,7 +13,10 @@ after(closeBrowser);
 const CAP = 100000;
 
 test('a streamed 100,000-node tree: every node is laid out or folded, and a click picks one', async () => {
-  const app = await openApp(`map=random-300&method=sliding-mcts&seed=1&params=n_samp:100000,max_nodes:${CAP}`);
+  // (seed 2: with seed 1 the extended model of foothold cells commits one step before the
+  // cap, hexplan plan --set n_samp=100000 --set max_nodes=100000 shows it; this test is about
+  // the tree view, so it takes a seed whose first decision holds every node)
+  const app = await openApp(`map=random-300&method=sliding-mcts&seed=2&params=n_samp:100000,max_nodes:${CAP}`);
   try {
     const { page, errors } = app;
     await page.getByTestId('run-button').click();

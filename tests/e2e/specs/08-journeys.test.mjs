@@ -100,11 +100,21 @@ for (const [label, viewport] of Object.entries(VIEWPORTS)) {
       s = await waitState(page, (s, n) => s.iterations === n, srv.body.progress.iterations, 10000);
       assert.equal(s.tree.nodes, srv.body.tree.id.length);
       assert.ok(s.tree.nodes >= 1);
-      assert.ok(s.committedSteps >= 2);
-      // and L2 was up in every committed state after the start (the extended model breaks
-      // it while the robot stands on all six, docs/model.md §7.3; the first transition lifts it)
-      const states = await page.evaluate(() => window.__hexplanApp.run.states.filter(Boolean).map((st) => st.contact[1]));
-      assert.ok(states.length > 1 && states.slice(1).every((c) => c === false));
+      assert.ok(s.committedSteps >= 1);
+      // and L2 obeyed the broken-leg rule in every committed state (the extended model breaks
+      // it while the robot stands on all six, docs/model.md §7.3): while it stood on the
+      // ground, a transition with L2 among its support legs kept the body still, and once
+      // lifted it stayed up
+      const states = await page.evaluate(() =>
+        window.__hexplanApp.run.states.filter(Boolean).map((st) => ({ down: st.contact[1], body: st.body, support: st.support })));
+      assert.ok(states.length > 1);
+      let lifted = false;
+      for (let i = 1; i < states.length; i++) {
+        if (!lifted && states[i - 1].down && states[i].support && states[i].support[1])
+          assert.deepEqual(states[i].body, states[i - 1].body, `transition ${i} moved the body on broken L2`);
+        lifted = lifted || !states[i].down;
+        if (lifted) assert.equal(states[i].down, false, `L2 landed again in state ${i}`);
+      }
       await reachAll(page);
       await click(page, '#cancel');
       await waitState(page, (s) => s.status === 'finished');
