@@ -276,26 +276,23 @@ bool TransitionModel::land_uncached(const HexState& x, LegMask s, const Vec2& bo
     for (Candidate& c : cand) {
       if (n_top == keep && c.km_bound < top[keep - 1].km) continue;
       c.km = ws.exit_distance_inside(terrain_.foothold(c.id), back);
-      int pos;
       Cell cc{};
+      int same = -1;  // the kept candidate of c's cell
       if (cell > 0) {
         cc = cell_of(c.id);
-        int same = -1;
         for (int j = 0; j < n_top && same < 0; ++j)
           if (top_cell[j] == cc) same = j;
-        if (same >= 0) {  // its cell is kept: c replaces that one if better (and moves up)
-          if (!better(c, top[same])) continue;
-          for (pos = same; pos > 0 && better(c, top[pos - 1]); --pos) {
-            top[pos] = top[pos - 1];
-            top_cell[pos] = top_cell[pos - 1];
-          }
-          top[pos] = c;
-          top_cell[pos] = cc;
-          continue;
-        }
       }
-      if (n_top == keep && !better(c, top[keep - 1])) continue;
-      for (pos = n_top < keep ? n_top++ : keep - 1; pos > 0 && better(c, top[pos - 1]); --pos) {
+      // c enters at the slot it frees: its cell's (when better than that one), else the end.
+      int pos;
+      if (same >= 0) {
+        if (!better(c, top[same])) continue;
+        pos = same;
+      } else {
+        if (n_top == keep && !better(c, top[keep - 1])) continue;
+        pos = n_top < keep ? n_top++ : keep - 1;
+      }
+      for (; pos > 0 && better(c, top[pos - 1]); --pos) {
         top[pos] = top[pos - 1];
         top_cell[pos] = top_cell[pos - 1];
       }

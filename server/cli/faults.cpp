@@ -76,6 +76,20 @@ struct FaultRun {
   std::vector<Violation> violations;  // `hexplan check` on the saved file
 };
 
+// A run not yet planned: its map (family mode: the map's name, with its family and terrain
+// seed), method, planner seed and fault case.
+FaultRun fault_run(const std::string& map, const std::string& method, int seed, const FaultCase& fault,
+                   const std::string& family = {}, std::uint64_t terrain_seed = 0) {
+  FaultRun r;
+  r.map = map;
+  r.family = family;
+  r.terrain_seed = terrain_seed;
+  r.method = method;
+  r.seed = static_cast<std::uint64_t>(seed);
+  r.fault = fault;
+  return r;
+}
+
 std::string csv_field(const std::string& s) {
   std::string out = "\"";
   for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -566,16 +580,7 @@ int faults_command(const Argv& argv) {
         const std::string name = "family-" + f + "-seed" + std::to_string(ts);  // as generate_family names it
         for (const std::string& method : methods)
           for (int s = 1; s <= seeds; ++s)
-            for (const FaultCase& c : cases) {
-              FaultRun r;
-              r.map = name;
-              r.family = f;
-              r.terrain_seed = ts;
-              r.method = method;
-              r.seed = static_cast<std::uint64_t>(s);
-              r.fault = c;
-              runs.push_back(std::move(r));
-            }
+            for (const FaultCase& c : cases) runs.push_back(fault_run(name, method, s, c, f, ts));
       }
     check_stances();
     // Each run draws its map again (a few milliseconds): the maps are not all held at once.
@@ -600,14 +605,7 @@ int faults_command(const Argv& argv) {
   for (const FaultCase& c : cases)
     for (const std::string& m : maps)
       for (const std::string& method : methods)
-        for (int s = 1; s <= seeds; ++s) {
-          FaultRun r;
-          r.map = m;
-          r.method = method;
-          r.seed = static_cast<std::uint64_t>(s);
-          r.fault = c;
-          runs.push_back(std::move(r));
-        }
+        for (int s = 1; s <= seeds; ++s) runs.push_back(fault_run(m, method, s, c));
   check_stances();
   run_all(runs, [&specs](const FaultRun& r) { return specs.at(r.map); }, robot, params, out, jobs);
   builtin_report(runs, cases, maps, methods, seeds, specs, stance, params, out);
