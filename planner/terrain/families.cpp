@@ -172,12 +172,7 @@ FamilyMap dense_random(std::uint64_t seed, Rng& rng) {
   FamilyMap f{field("dense-random", seed), {}};
   const Bounds& b = f.map.bounds;
   const int n = kDenseRandomCount[0] + static_cast<int>(rng.below(static_cast<std::uint32_t>(kDenseRandomCount[1] - kDenseRandomCount[0] + 1)));
-  f.map.points.reserve(static_cast<std::size_t>(n));
-  for (int k = 0; k < n; ++k) {
-    const double x = rng.uniform(b.xmin, b.xmax);
-    const double y = rng.uniform(b.ymin, b.ymax);
-    f.map.points.emplace_back(x, y);
-  }
+  f.map.points = random_field_points(b, n, rng);
   f.draw.count = n;
   f.map.description = "Terrain family dense-random, seed " + std::to_string(seed) + ": " + std::to_string(n) +
                       " footholds uniform at random over the field (count drawn from [1000, 5000]).";

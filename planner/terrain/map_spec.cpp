@@ -61,6 +61,10 @@ std::array<Vec2, 2> Shape::bounds() const {
 
 std::vector<Vec2> random_field_points(const Bounds& b, int count, std::uint64_t seed) {
   Rng rng(seed);
+  return random_field_points(b, count, rng);
+}
+
+std::vector<Vec2> random_field_points(const Bounds& b, int count, Rng& rng) {
   std::vector<Vec2> pts;
   pts.reserve(static_cast<std::size_t>(std::max(count, 0)));
   for (int i = 0; i < count; ++i) {

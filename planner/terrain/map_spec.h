@@ -1,6 +1,7 @@
 #pragma once
 // A terrain as authored (docs/model.md §3): explicit foothold points plus regions minus holes.
 // This is the plain value the application's map codec fills; Terrain resolves it.
+#include "core/random.h"
 #include "geometry/polygon.h"
 
 #include <cstdint>
@@ -57,6 +58,8 @@ constexpr double kMinResolution = 0.01;  // m
 
 // The paper's random field: `count` points uniform in the bounds, from `seed`.
 std::vector<Vec2> random_field_points(const Bounds& bounds, int count, std::uint64_t seed);
+// The same from a generator the caller holds (x then y for each point, as above).
+std::vector<Vec2> random_field_points(const Bounds& bounds, int count, Rng& rng);
 
 // Replace `random` by the points it describes (appended to `points`).
 void expand_random(MapSpec& map);

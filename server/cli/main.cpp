@@ -13,17 +13,26 @@ struct Command {
   const char* name;
   const char* usage;
   int (*run)(const hexplan::cli::Argv&);
-  const char* details = nullptr;  // more on `hexplan NAME --help`, after the usage line
+  std::string (*details)() = nullptr;  // more on `hexplan NAME --help`, after the usage line
 };
 
 // `hexplan map --help`: the generators, and the terrain families with their ranges.
-const char kMapDetails[] =
+std::string map_details() {
+  std::string text =
     "  random: the paper's random field (12.5 m x 5 m, start (0, 0), goal (8, 0)), N points uniform from seed S.\n"
     "  family: a map of a terrain family drawn from seed S (docs/families.md), named family-NAME-seedS\n"
     "  (--name renames it); its description states the drawn values. It loads with `hexplan plan --map FILE`.\n"
     "  Families:\n";
+  for (const std::string& f : hexplan::family_names()) {
+    char line[256];
+    std::snprintf(line, sizeof line, "    %-16s %s\n", f.c_str(), hexplan::family_summary(f).c_str());
+    text += line;
+  }
+  return text;
+}
 
-const char kFaultsDetails[] =
+std::string faults_details() {
+  return
     "  Built-in maps (--maps, default flat,segmented,hole,trenches,bricks): fault sets singles,pairs; writes\n"
     "  faults.csv, faults.md, faults.svg and plans/.\n"
     "  Terrain families (--family NAME[,NAME...] --count N [--first-seed S], instead of --maps): N maps of each\n"
@@ -36,12 +45,13 @@ const char kFaultsDetails[] =
     "  --sets: singles (each leg alone), opposite (L1+L4, L2+L5, L3+L6), pairs (all 15), none (the healthy robot).\n"
     "  --fault-steps K[,K...] or A-B: each fault set strikes at each listed step (as `plan --fault 3@K`), default 0.\n"
     "  Every plan is saved and re-checked as `hexplan check` does; an invalid plan makes the command exit 1.\n";
+}
 
 const Command kCommands[] = {
     {"plan", "plan --map NAME|PATH --method M [--seed N] [--preset extended|paper] [--broken 2,5] [--fault LEG[@STEP]]... [--set name=value]... [--robot NAME|PATH] [--tree] [--out FILE]",
      hexplan::cli::plan_command},
     {"map", "map random --count N --seed S [--name NAME] [--out FILE] | map family NAME --seed S [--name NAME] [--out FILE]",
-     hexplan::cli::map_command, kMapDetails},
+     hexplan::cli::map_command, map_details},
     {"methods", "methods [--json]", hexplan::cli::methods_command},
     {"params", "params [--json]", hexplan::cli::params_command},
     {"check", "check PLAN.json", hexplan::cli::check_command},
@@ -50,7 +60,7 @@ const Command kCommands[] = {
     {"bench", "bench [--densities 300,350,400] [--maps 20] [--seed S] [--methods a,b] [--jobs N] [--preset paper|extended] [--set name=value]... [--broken 2,5] [--out DIR]",
      hexplan::cli::bench_command},
     {"faults", "faults [--maps flat,segmented,hole,trenches,bricks | --family NAME[,NAME...] --count N [--first-seed S]] [--sets singles,opposite,pairs,none] [--fault-steps K[,K...]|A-B] [--methods sliding-mcts] [--seeds N] [--jobs N] [--preset extended|paper] [--set name=value]... [--out DIR]",
-     hexplan::cli::faults_command, kFaultsDetails},
+     hexplan::cli::faults_command, faults_details},
 };
 
 void usage(std::FILE* to) {
@@ -77,10 +87,7 @@ int main(int argc, char** argv) {
     for (const std::string& a : args)
       if (a == "--help" || a == "-h") {
         std::printf("usage: hexplan %s\n", c.usage);
-        if (c.details) std::printf("%s", c.details);
-        if (c.run == hexplan::cli::map_command)
-          for (const std::string& f : hexplan::family_names())
-            std::printf("    %-16s %s\n", f.c_str(), hexplan::family_summary(f).c_str());
+        if (c.details) std::printf("%s", c.details().c_str());
         return 0;
       }
     try {
