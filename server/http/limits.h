@@ -66,7 +66,8 @@ struct Limits {
   // (resume() has set the run running, before it wakes the worker), "last_iteration" (the
   // worker's iteration ended the run, plan lock held, before the run is marked ended),
   // "tree_read" (a ?tree=1 answer holds its share of big_read_bytes, before it writes),
-  // "render" (a picture holds a render slot, before it renders).
+  // "render" (a picture holds a render slot, before it renders), "pause_waited" (a pause
+  // request's wait for the iteration in progress is over, before its answer is taken).
   std::function<void(const std::string&, const char*)> test_hook;
 };
 

@@ -3,17 +3,29 @@
 #include "io/files.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
+#include <cstring>
 
 namespace hexplan::http {
 
 namespace fs = std::filesystem;
+
+void throw_write_error(const fs::path& path, int err) {
+  const std::string why = std::strerror(err);
+  if (err == ENOSPC || err == EDQUOT)
+    throw ApiError(507, "disk_full",
+                   "the disk is full: " + path.string() + " cannot be written (" + why +
+                       "); free some space (or delete saved maps) and try again");
+  throw std::runtime_error("cannot write " + path.string() + ": " + why);
+}
 
 // Writes `content` to `path` so that a reader sees the old file or the whole new one,
 // never a part, and the new one survives a crash once this returns.
@@ -23,25 +35,68 @@ void write_file_durably(const fs::path& path, const std::string& content) {
                        ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." +
                         std::to_string(counter++));
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot create " + tmp.string());
-  bool ok = true;
-  for (std::size_t off = 0; ok && off < content.size();) {
+  if (fd < 0) throw_write_error(path, errno);
+  int err = 0;  // the first failure's errno
+  for (std::size_t off = 0; err == 0 && off < content.size();) {
     const ssize_t n = ::write(fd, content.data() + off, content.size() - off);
     if (n < 0 && errno == EINTR) continue;
-    ok = n > 0;
-    if (ok) off += static_cast<std::size_t>(n);
+    if (n < 0) err = errno;
+    else if (n == 0) err = EIO;
+    else off += static_cast<std::size_t>(n);
   }
-  ok = ok && ::fsync(fd) == 0;
-  ok = ::close(fd) == 0 && ok;
-  if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
+  // A full disk may show only here (delayed allocation, NFS): fsync and close are checked.
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0 && ::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (err != 0) {
     ::unlink(tmp.c_str());
-    throw std::runtime_error("cannot write " + path.string());
+    throw_write_error(path, err);
   }
   const int dir = ::open(path.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (dir >= 0) {
     ::fsync(dir);
     ::close(dir);
   }
+}
+
+namespace {
+
+// The pid of a temporary file write_file_durably names ".<file>.tmp.<pid>.<n>"; 0 for
+// any other name.
+long temporary_pid(const std::string& name) {
+  if (name.empty() || name[0] != '.') return 0;
+  const auto dot_n = name.rfind('.');
+  if (dot_n == std::string::npos || dot_n + 1 == name.size()) return 0;
+  const auto dot_pid = name.rfind('.', dot_n - 1);
+  if (dot_pid == std::string::npos || dot_pid < 4 || name.compare(dot_pid - 4, 4, ".tmp") != 0) return 0;
+  const std::string n = name.substr(dot_n + 1), pid = name.substr(dot_pid + 1, dot_n - dot_pid - 1);
+  const auto digits = [](const std::string& t) {
+    return !t.empty() && t.size() <= 18 && t.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (!digits(n) || !digits(pid)) return 0;
+  return std::stol(pid);
+}
+
+}  // namespace
+
+std::size_t remove_stale_temporaries(const fs::path& dir) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  const auto now = fs::file_time_type::clock::now();
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const long pid = temporary_pid(e.path().filename().string());
+    if (pid <= 0 || !e.is_regular_file(ec) || e.is_symlink(ec)) continue;
+    // Another live process may be writing it (a second server on the same folder); a
+    // write takes milliseconds, so a temporary file an hour old is left over all the same
+    // (its pid reused since). This process has written nothing yet.
+    const bool writer_alive = pid != ::getpid() && (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH);
+    const auto mtime = e.last_write_time(ec);
+    const bool recent = !ec && now - mtime < std::chrono::hours(1);
+    if (writer_alive && recent) continue;
+    if (fs::remove(e.path(), ec)) ++removed;
+  }
+  if (removed > 0) std::fprintf(stderr, "hexplan serve: removed %zu temporary files a crash left in %s\n", removed, dir.c_str());
+  return removed;
 }
 
 namespace {
@@ -87,7 +142,9 @@ void check_map_name(const std::string& name, const std::string& field) {
     throw invalid_field(field, "a map name is 1-64 characters of A-Z a-z 0-9 _ - (not starting with -)");
 }
 
-MapStore::MapStore(fs::path user_dir, const Limits& limits) : user_dir_(std::move(user_dir)), limits_(limits) {}
+MapStore::MapStore(fs::path user_dir, const Limits& limits) : user_dir_(std::move(user_dir)), limits_(limits) {
+  remove_stale_temporaries(user_dir_);
+}
 
 bool MapStore::is_builtin(const std::string& name) const {
   const auto names = io::builtin_map_names();

@@ -60,7 +60,16 @@ private:
 
 // Writes `content` to `path` atomically and durably (temporary file in the same folder,
 // fsync, rename, fsync of the folder): a reader sees the old file or the whole new one.
+// A full disk (ENOSPC, EDQUOT) is 507 disk_full naming the file; any other failure a
+// std::runtime_error (500 internal) naming the file and the system's reason.
 void write_file_durably(const std::filesystem::path& path, const std::string& content);
+// What write_file_durably throws for a failure with errno `err` writing `path`.
+[[noreturn]] void throw_write_error(const std::filesystem::path& path, int err);
+
+// Removes the temporary files of write_file_durably (".<file>.tmp.<pid>.<n>") that a crash
+// left in `dir`: those of this process or of a process that is gone, and any an hour old.
+// Those of another live process's write in progress are kept. Returns how many went.
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
 
 // Checks a map name from a URL or a body; invalid_field naming `field` otherwise.
 void check_map_name(const std::string& name, const std::string& field);

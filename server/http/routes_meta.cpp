@@ -30,6 +30,7 @@ void add_meta_routes(Context& ctx) {
     const std::string name = req.matches[1];
     check_map_name(name, "name");
     const MapSpec map = io::map_from_json(parse_body(req, ctx.limits), "map");
+    check_map_resolves(map);
     const bool created = ctx.maps.save(name, map);
     send_json(res, created ? 201 : 200, {{"name", name}, {"builtin", false}});
   }));

@@ -28,20 +28,11 @@ int int_param(const httplib::Request& req, const char* name, int fallback, int l
   return n;
 }
 
-// A run known only from disk (not held by this process): its saved summary with plan. A plan
-// saved by an older server has no gait chart yet: it is read and written again, which adds
-// the planner's `gait` and `swing_profile` (docs/api.md, "Plans").
+// A run known only from disk (not held by this process): its saved summary with plan,
+// checked as it is read (RunStore::load: 500 corrupt_run naming the file otherwise).
 std::optional<json> saved_run(Context& ctx, const std::string& id) {
   if (ctx.runs.has(id)) return std::nullopt;
-  auto saved = ctx.runs.saved(id);
-  if (saved && (*saved)["plan"].is_object() && !(*saved)["plan"].contains("gait")) {
-    try {
-      (*saved)["plan"] = io::plan_to_json(io::plan_from_json((*saved)["plan"]));
-    } catch (const io::InputError& e) {
-      throw ApiError(500, "corrupt_run", "the saved run \"" + id + "\" holds a plan that cannot be read (" + e.message() + ")");
-    }
-  }
-  return saved;
+  return ctx.runs.saved(id);
 }
 
 // Pause and resume take no fields: an empty body or {}.
@@ -161,9 +152,17 @@ void add_run_routes(Context& ctx) {
       throw conflict("run " + req.matches[1].str() + " has ended (" + saved->value("status", "") + ")");
     const auto run = ctx.runs.get(req.matches[1]);
     expect_no_fields(req, ctx.limits);
-    // 202 when the iteration in progress outlasts the wait: the run pauses at its end.
-    const bool paused = run->pause();
+    // Waits (Limits::control_wait) for the iteration in progress to end.
+    run->pause();
+    if (ctx.limits.test_hook) ctx.limits.test_hook(run->id(), "pause_waited");
+    // The answer follows the one snapshot of the run it carries: the worker may pause the
+    // run (or end it) after pause() gave up waiting and before the summary is taken, and a
+    // 202 "pause_pending" whose status says "paused" would contradict itself. Paused: 200;
+    // still running: 202, the run pauses at that iteration's end; ended meanwhile: 409.
     json body = run->summary();
+    const std::string status = body.value("status", "");
+    if (status != "paused" && status != "running") throw conflict("run " + run->id() + " has ended (" + status + ")");
+    const bool paused = status == "paused";
     if (!paused) body["pause_pending"] = true;
     send_json(res, paused ? 200 : 202, body);
   }));

@@ -15,6 +15,10 @@ bool valid_run_id(const std::string& id) {
   return id.size() == 17 && id[0] == 'r' && id.find_first_not_of("0123456789abcdef", 1) == std::string::npos;
 }
 
+RunStore::RunStore(fs::path dir, const Limits& limits) : dir_(std::move(dir)), limits_(limits) {
+  remove_stale_temporaries(dir_);
+}
+
 void RunStore::save(const json& summary) {
   try {
     const std::string id = summary.at("id").get<std::string>();
@@ -38,18 +42,56 @@ void RunStore::save(const json& summary) {
   }
 }
 
+namespace {
+
+// A saved run's summary as the routes read it: "id" (the file's own), "status" (an ended
+// run's), "method" and "map" (strings), "plan" (null for a run that failed, else a
+// hexplan.plan/1 the plan reader accepts). A plan saved by an older server has no gait
+// chart yet: it is written again, which adds the planner's `gait` and `swing_profile`
+// (docs/api.md, "Plans"). io::InputError naming the field otherwise.
+json checked_summary(json j, const std::string& id) {
+  io::field::expect_object(j, "");
+  const json& file_id = io::field::require(j, "", "id");
+  if (!file_id.is_string() || file_id.get<std::string>() != id) throw io::InputError("id", "is not \"" + id + "\"");
+  const std::string status = io::field::string(io::field::require(j, "", "status"), "status");
+  if (status != "finished" && status != "cancelled" && status != "error")
+    throw io::InputError("status", "must be the status of an ended run (finished, cancelled or error), got \"" + status + "\"");
+  io::field::string(io::field::require(j, "", "method"), "method");
+  io::field::string(io::field::require(j, "", "map"), "map");
+  json& plan = j["plan"];
+  if (!plan.is_null()) {
+    if (!plan.is_object()) throw io::InputError("plan", "must be a hexplan.plan/1 object or null");
+    Plan decoded;
+    try {
+      decoded = io::plan_from_json(plan);
+    } catch (const io::InputError& e) {  // its fields are the plan's: named from "plan"
+      if (e.field().empty()) throw io::InputError("plan", e.message());
+      throw io::InputError("plan." + e.field(), e.message().substr(e.field().size() + 2));
+    }
+    if (!plan.contains("gait")) plan = io::plan_to_json(decoded);
+  }
+  return j;
+}
+
+}  // namespace
+
 std::optional<json> RunStore::load(const std::string& id) const {
   if (!valid_run_id(id)) return std::nullopt;
   std::error_code ec;
   const fs::path path = path_of(id);
   if (!fs::is_regular_file(fs::symlink_status(path, ec))) return std::nullopt;
+  std::string why;
   try {
-    json j = io::parse_json(io::read_file(path), id);
-    if (j.is_object() && j.value("id", "") == id) return j;
-  } catch (const std::exception&) {
+    return checked_summary(io::parse_json(io::read_file(path), "the file"), id);
+  } catch (const io::InputError& e) {
+    why = e.message();
+  } catch (const std::exception& e) {
+    why = e.what();
   }
-  std::fprintf(stderr, "hexplan serve: the saved run %s is corrupt\n", path.c_str());
-  throw ApiError(500, "corrupt_run", "the saved run \"" + id + "\" cannot be read (its file is corrupt)");
+  std::fprintf(stderr, "hexplan serve: the saved run %s is corrupt: %s\n", path.c_str(), why.c_str());
+  throw ApiError(500, "corrupt_run",
+                 "the saved run \"" + id + "\" cannot be read: its file " + path.string() + " is corrupt (" + why +
+                     "); delete the file to forget the run");
 }
 
 bool RunStore::exists(const std::string& id) const {

@@ -14,12 +14,17 @@ namespace hexplan::http {
 
 class RunStore {
 public:
-  RunStore(std::filesystem::path dir, const Limits& limits) : dir_(std::move(dir)), limits_(limits) {}
+  // Removes the temporary files a crash left in `dir` (remove_stale_temporaries).
+  RunStore(std::filesystem::path dir, const Limits& limits);
 
   // Saves an ended run's summary (with "id" and "plan"). Failures are logged, not thrown:
   // the run itself is unaffected.
   void save(const json& summary);
-  // The saved summary of run `id`, if any (ids that are not run ids are never looked up).
+  // The saved summary of run `id`, if any (ids that are not run ids are never looked up),
+  // checked as it is read: its id, an ended status, method and map names, and its plan
+  // (null, or one the plan reader accepts; an older plan gains its gait chart). A file
+  // that fails a check is the server's data, not the request: 500 corrupt_run naming the
+  // file and the field.
   std::optional<json> load(const std::string& id) const;
   bool exists(const std::string& id) const;
 

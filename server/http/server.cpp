@@ -80,9 +80,22 @@ Server::Server(ServerConfig config)
   http_.set_exception_handler(exception_to_500);
   // Errors httplib produces itself (no route, 413, 400 on a bad request line) get JSON
   // bodies; a body our routes wrote stays.
-  http_.set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+  http_.set_error_handler(httplib::Server::HandlerWithResponse([this, &lim, loopback](const httplib::Request& req,
+                                                                                       httplib::Response& res) {
     try {
       if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+      if (res.status == 416) {
+        // httplib answers 416 to any Range it cannot parse (`items=0-5`, `bytes=5-1`) before
+        // the request is checked or routed. docs/api.md: a Range that is not a byte range
+        // (or not a valid one) is ignored. So the request goes on as routed: the checks of
+        // every request, then the static route, which serves the whole file (API routes
+        // and other methods are 416 by the checks; several ranges 416 by the route).
+        res.status = 200;
+        if (guard_request(req, res, lim, loopback) == httplib::Server::HandlerResponse::Handled)
+          return httplib::Server::HandlerResponse::Handled;
+        guarded([this](const httplib::Request& q, httplib::Response& r) { serve_static(ctx_, q, r); })(req, res);
+        return httplib::Server::HandlerResponse::Handled;
+      }
       // An error httplib found while reading the request (bad request line or headers,
       // oversized body): what follows on the connection cannot be trusted to be framed.
       if (res.status != 404) close_after_response(res);

@@ -45,6 +45,9 @@ void add_meta_routes(Context& ctx);    // health, methods, params, maps   (route
 void add_run_routes(Context& ctx);     // runs, steps, events, images     (routes_runs.cpp)
 void add_node_routes(Context& ctx);    // one tree node's state           (routes_nodes.cpp)
 void add_static_routes(Context& ctx);  // GET / and web/ files            (static_files.cpp)
+// The static route's answer (a web/ file, one byte range of it, 404, 416), for a request
+// httplib refused before routing (a Range it could not parse, which we ignore).
+void serve_static(Context& ctx, const httplib::Request& req, httplib::Response& res);
 // The file below web_dir a GET of `request_path` serves ("/" is index.html), if any.
 std::optional<std::filesystem::path> static_file(const std::filesystem::path& web_dir, const std::string& request_path);
 // 405 with Allow when the path is an API route under another method, else 404.

@@ -108,46 +108,48 @@ std::optional<fs::path> static_file(const fs::path& web_dir, const std::string& 
   return file;
 }
 
+void serve_static(Context& ctx, const httplib::Request& req, httplib::Response& res) {
+  if (req.path.rfind("/api/", 0) == 0 || req.path == "/api") return answer_no_route(req, res);
+  const auto file = static_file(ctx.config.web_dir, req.path);
+  if (!file) {
+    std::error_code ec;
+    if (req.path == "/" && !fs::exists(ctx.config.web_dir / "index.html", ec))
+      throw not_found("the front end is not installed (no web/index.html)");
+    throw not_found("no such file: " + req.path);
+  }
+  std::string content;
+  try {
+    content = io::read_file(*file);
+  } catch (const std::exception&) {
+    throw not_found("no such file: " + req.path);  // vanished or unreadable
+  }
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("Accept-Ranges", "bytes");
+  // One Range is served (206); several, or one past the end, is 416 with the whole JSON
+  // error and `Content-Range: bytes */<size>`. A Range header given twice is several.
+  if (req.has_header("Range")) {
+    std::size_t first = 0, last = 0;
+    bool satisfiable = true;
+    const bool understood = parse_range(req.get_header_value("Range"), content.size(), first, last, satisfiable);
+    if (req.get_header_value_count("Range") > 1 || (understood && !satisfiable)) {
+      res.set_header("Content-Range", "bytes */" + std::to_string(content.size()));
+      throw ApiError(416, "range_not_satisfiable",
+                     "Range: \"" + req.get_header_value("Range") + "\" is not one range within the " +
+                         std::to_string(content.size()) + " bytes of " + req.path);
+    }
+    if (understood) {
+      res.status = 206;
+      res.set_header("Content-Range", "bytes " + std::to_string(first) + "-" + std::to_string(last) + "/" +
+                                          std::to_string(content.size()));
+      res.set_content(content.substr(first, last - first + 1), content_type(*file));
+      return;
+    }
+  }
+  res.set_content(content, content_type(*file));
+}
+
 void add_static_routes(Context& ctx) {
-  ctx.http.Get(R"(/(.*))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) {
-    if (req.path.rfind("/api/", 0) == 0 || req.path == "/api") return answer_no_route(req, res);
-    const auto file = static_file(ctx.config.web_dir, req.path);
-    if (!file) {
-      std::error_code ec;
-      if (req.path == "/" && !fs::exists(ctx.config.web_dir / "index.html", ec))
-        throw not_found("the front end is not installed (no web/index.html)");
-      throw not_found("no such file: " + req.path);
-    }
-    std::string content;
-    try {
-      content = io::read_file(*file);
-    } catch (const std::exception&) {
-      throw not_found("no such file: " + req.path);  // vanished or unreadable
-    }
-    res.set_header("Cache-Control", "no-cache");
-    res.set_header("Accept-Ranges", "bytes");
-    // One Range is served (206); several, or one past the end, is 416 with the whole JSON
-    // error and `Content-Range: bytes */<size>`. A Range header given twice is several.
-    if (req.has_header("Range")) {
-      std::size_t first = 0, last = 0;
-      bool satisfiable = true;
-      const bool understood = parse_range(req.get_header_value("Range"), content.size(), first, last, satisfiable);
-      if (req.get_header_value_count("Range") > 1 || (understood && !satisfiable)) {
-        res.set_header("Content-Range", "bytes */" + std::to_string(content.size()));
-        throw ApiError(416, "range_not_satisfiable",
-                       "Range: \"" + req.get_header_value("Range") + "\" is not one range within the " +
-                           std::to_string(content.size()) + " bytes of " + req.path);
-      }
-      if (understood) {
-        res.status = 206;
-        res.set_header("Content-Range", "bytes " + std::to_string(first) + "-" + std::to_string(last) + "/" +
-                                            std::to_string(content.size()));
-        res.set_content(content.substr(first, last - first + 1), content_type(*file));
-        return;
-      }
-    }
-    res.set_content(content, content_type(*file));
-  }));
+  ctx.http.Get(R"(/(.*))", guarded([&ctx](const httplib::Request& req, httplib::Response& res) { serve_static(ctx, req, res); }));
 }
 
 }  // namespace hexplan::http

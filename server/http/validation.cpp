@@ -2,6 +2,8 @@
 
 #include "http/connection.h"
 #include "io/files.h"
+#include "robot/robot.h"
+#include "terrain/terrain.h"
 
 #include <algorithm>
 #include <cctype>
@@ -61,6 +63,14 @@ httplib::Server::HandlerResponse guard_request(const httplib::Request& req, http
   const std::string length_text = req.get_header_value("Content-Length");
   const bool body_unread = chunked || (length_headers > 0 && length_text != "0");
 
+  // RFC 9112 §5.1: no whitespace between a field name and its colon, and a server must
+  // reject a request with it (400). httplib would keep "Transfer-Encoding " as another
+  // header's name, so a chunked body would be read as no body, and its bytes as the next
+  // request. The framing cannot be trusted: the connection closes.
+  for (const auto& [name, value] : req.headers)
+    if (name.find_first_of(" \t") != std::string::npos)
+      return refuse(res, true, 400, "bad_request",
+                    "the header \"" + name + "\" has whitespace in its name (before the colon), which is not allowed");
   if (chunked)
     return refuse(res, true, 415, "unsupported_media_type",
                   "Transfer-Encoding: request bodies must be sent with a Content-Length, not chunked");
@@ -119,54 +129,23 @@ json parse_body(const httplib::Request& req, const Limits& limits, bool allow_em
     if (allow_empty) return json::object();
     throw bad_request("the request needs a JSON body", "body");
   }
-  // Where the parser is, to name the field of a parse error.
-  struct Frame {
-    bool array;
-    std::string key;
-    std::size_t index = 0;
-  };
-  std::vector<Frame> stack;
-  auto where = [&stack]() {
-    std::string out;
-    for (const Frame& f : stack) {
-      if (f.array) out += "[" + std::to_string(f.index) + "]";
-      else if (!f.key.empty()) out = field_name(out, f.key);
-    }
-    return out.empty() ? std::string("body") : out;
-  };
-  const std::size_t max_depth = static_cast<std::size_t>(limits.max_json_depth);
-  auto callback = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        stack.push_back({event == json::parse_event_t::array_start, {}, 0});
-        if (stack.size() > max_depth)
-          throw bad_request("is nested deeper than " + std::to_string(max_depth) + " levels", "body");
-        break;
-      case json::parse_event_t::key:
-        if (!stack.empty()) stack.back().key = parsed.get<std::string>();
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        if (!stack.empty()) stack.pop_back();
-        if (!stack.empty() && stack.back().array) ++stack.back().index;
-        break;
-      case json::parse_event_t::value:
-        if (!stack.empty() && stack.back().array) ++stack.back().index;
-        break;
-    }
-    return true;
-  };
-  try {
-    return json::parse(req.body, callback);
-  } catch (const json::out_of_range& e) {
-    throw invalid_field(where(), "must be a finite number (number overflow)");
-  } catch (const json::exception& e) {
-    std::string msg = e.what();
-    const auto p = msg.find("] ");
-    msg = p == std::string::npos ? msg : msg.substr(p + 2);
-    throw bad_request("is not valid JSON (" + msg + ")", where());
+  // One linear pass (io::read_json) with the depth limit; a parse error names the field
+  // where it happened.
+  json out;
+  io::JsonReadError err;
+  if (io::read_json(req.body, limits.max_json_depth, out, err)) return out;
+  const std::string where = err.where.empty() ? std::string("body") : err.where;
+  switch (err.kind) {
+    case io::JsonReadError::Kind::TooDeep:
+      throw bad_request("is nested deeper than " + std::to_string(limits.max_json_depth) + " levels", "body");
+    case io::JsonReadError::Kind::NumberOverflow:
+      throw invalid_field(where, "must be a finite number (number overflow)");
+    case io::JsonReadError::Kind::DuplicateKey:
+      throw invalid_field(where, "is given more than once (each key may appear once in an object)");
+    case io::JsonReadError::Kind::Syntax:
+      break;
   }
+  throw bad_request("is not valid JSON (" + err.detail + ")", where);
 }
 
 void expect_object(const json& j, const std::string& field) {
@@ -221,9 +200,28 @@ Params run_params(const json& given, const Limits& limits) {
   return p;
 }
 
+namespace {
+
+// The members params, broken_legs and faults are optional, and given as null they are not
+// "absent": the client meant something, and a mistake must not become the default.
+void refuse_nulls(const json& body) {
+  const std::pair<const char*, const char*> members[] = {
+      {"params", "an object of parameters"},
+      {"broken_legs", "an array of leg numbers 1-6"},
+      {"faults", "an array of {\"leg\": 1-6, \"step\": k}"}};
+  for (const auto& [key, what] : members) {
+    auto it = body.find(key);
+    if (it != body.end() && it->is_null())
+      throw invalid_field(key, std::string("must be ") + what + ", not null (leave it out for the default)");
+  }
+}
+
+}  // namespace
+
 RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& limits) {
   expect_object(body, "");
   only_fields(body, "", {"map", "method", "params", "broken_legs", "faults", "seed", "mode", "continue"});
+  refuse_nulls(body);
   RunSpec spec;
   PlanRequest& rq = spec.request;
 
@@ -363,6 +361,18 @@ int parse_step_iterations(const json& body, const Limits& limits) {
   auto it = body.find("iterations");
   if (it == body.end()) return 1;
   return static_cast<int>(whole_number(*it, "iterations", 1, limits.max_step_iterations));
+}
+
+void check_map_resolves(const MapSpec& map, const std::string& field) {
+  // As a run's PlanRun resolves it: the map with the start pad of the server's robot.
+  const Robot robot(io::load_robot("elspider"));
+  std::vector<Vec2> pad;
+  for (int i = 0; i < kLegs; ++i) pad.push_back(robot.nominal_foothold(i, map.start, map.start_yaw));
+  try {
+    const Terrain terrain(map, pad);
+  } catch (const std::invalid_argument& e) {
+    throw unprocessable(field, e.what());
+  }
 }
 
 MapSpec parse_random_map(const json& body) {

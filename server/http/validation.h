@@ -13,6 +13,7 @@ namespace hexplan::http {
 
 // The pre-routing check of every request. Returns Handled (with the error written and the
 // connection marked to close when the body was left unread) or Unhandled.
+//  - a header name with whitespace in it (`Transfer-Encoding : chunked`): 400, closed;
 //  - Transfer-Encoding (chunked) and Content-Encoding other than identity: 415;
 //  - POST/PUT without Content-Length: 411; Content-Length above the limit: 413; a body on
 //    any other method: 400; several or malformed Content-Length headers: 400;
@@ -58,6 +59,11 @@ void continue_plan(RunSpec& spec, const Plan& old, const std::string& old_map_na
 
 // POST /api/runs/{id}/step: the iteration count (default 1).
 int parse_step_iterations(const json& body, const Limits& limits);
+
+// PUT /api/maps/{name}: 422 naming `field` when the map cannot be resolved into terrain
+// (too many footholds, regions and holes past the shape-test limit), with the message a
+// run on it would get: every run on such a map is refused, so it is not saved.
+void check_map_resolves(const MapSpec& map, const std::string& field = "map");
 
 // POST /api/maps/random: {count, seed, name?} -> the expanded map.
 MapSpec parse_random_map(const json& body);

@@ -5,22 +5,158 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 namespace hexplan::io {
 
-json parse_json(const std::string& text, const std::string& what, int max_depth) {
-  try {
-    return json::parse(text, [max_depth, &what](int depth, json::parse_event_t, json&) {
-      if (depth > max_depth) throw InputError(what, "is nested deeper than " + std::to_string(max_depth) + " levels");
-      return true;
-    });
-  } catch (const InputError&) {
-    throw;
-  } catch (const json::exception& e) {
-    std::string msg = e.what();
-    const auto p = msg.find("] ");
-    throw InputError(what, "is not valid JSON (" + (p == std::string::npos ? msg : msg.substr(p + 2)) + ")");
+namespace {
+
+// Builds the value as nlohmann's plain DOM parser does (a stack of open containers), and
+// keeps, per open container, what is needed to name the place of an error: the current
+// key of an object, the current index of an array. Every event is O(1) amortized (a key
+// costs one lookup in its object).
+class DomReader {
+public:
+  DomReader(json& root, int max_depth, JsonReadError& err, JsonReadStats* stats)
+      : root_(root), max_depth_(static_cast<std::size_t>(max_depth < 0 ? 0 : max_depth)), err_(err), stats_(stats) {}
+
+  bool null() { return put(json(nullptr)); }
+  bool boolean(bool v) { return put(json(v)); }
+  bool number_integer(json::number_integer_t v) { return put(json(v)); }
+  bool number_unsigned(json::number_unsigned_t v) { return put(json(v)); }
+  bool number_float(json::number_float_t v, const json::string_t&) { return put(json(v)); }
+  bool string(json::string_t& v) { return put(json(std::move(v))); }
+  bool binary(json::binary_t& v) { return put(json::binary(std::move(v))); }
+
+  bool start_object(std::size_t) { return open(json::value_t::object, false); }
+  bool start_array(std::size_t) { return open(json::value_t::array, true); }
+
+  bool key(json::string_t& k) {
+    count();
+    Frame& f = frames_.back();
+    json& obj = *stack_.back();
+    f.key = k;
+    if (obj.contains(k)) return fail(JsonReadError::Kind::DuplicateKey, {});
+    member_ = &obj[std::move(k)];
+    return true;
   }
+
+  bool end_object() { return close(); }
+  bool end_array() { return close(); }
+
+  bool parse_error(std::size_t, const std::string&, const json::out_of_range& e) {
+    return fail(JsonReadError::Kind::NumberOverflow, e.what());
+  }
+  template <class Exception>
+  bool parse_error(std::size_t, const std::string&, const Exception& e) {
+    return fail(JsonReadError::Kind::Syntax, e.what());
+  }
+
+private:
+  struct Frame {
+    bool array;
+    std::string key;
+    std::size_t index = 0;
+  };
+
+  void count() {
+    if (stats_) ++stats_->events;
+  }
+
+  // Where the reader is, as parse errors name it.
+  std::string where() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.array) out += "[" + std::to_string(f.index) + "]";
+      else if (!f.key.empty()) out = field::at(out, f.key);
+    }
+    return out;
+  }
+
+  bool fail(JsonReadError::Kind kind, const std::string& message) {
+    err_.kind = kind;
+    err_.where = where();
+    const auto p = message.find("] ");
+    err_.detail = p == std::string::npos ? message : message.substr(p + 2);
+    return false;
+  }
+
+  // Places a value where the parser is: the root, the next element of an array, or the
+  // member whose key was just read. Returns where it went.
+  json* place(json&& v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    json& top = *stack_.back();
+    if (top.is_array()) {
+      top.get_ref<json::array_t&>().push_back(std::move(v));
+      return &top.get_ref<json::array_t&>().back();
+    }
+    *member_ = std::move(v);
+    return member_;
+  }
+
+  void advance() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+
+  bool put(json&& v) {
+    count();
+    place(std::move(v));
+    advance();
+    return true;
+  }
+
+  bool open(json::value_t type, bool array) {
+    count();
+    if (stack_.size() + 1 > max_depth_) return fail(JsonReadError::Kind::TooDeep, {});
+    stack_.push_back(place(json(type)));
+    frames_.push_back({array, {}, 0});
+    return true;
+  }
+
+  bool close() {
+    count();
+    stack_.pop_back();
+    frames_.pop_back();
+    advance();
+    return true;
+  }
+
+  json& root_;
+  std::size_t max_depth_;
+  JsonReadError& err_;
+  JsonReadStats* stats_;
+  std::vector<json*> stack_;   // open containers, outermost first
+  std::vector<Frame> frames_;  // one per open container
+  json* member_ = nullptr;     // the member of the innermost object whose key was read last
+};
+
+}  // namespace
+
+bool read_json(const std::string& text, int max_depth, json& out, JsonReadError& err, JsonReadStats* stats) {
+  json root;
+  DomReader reader(root, max_depth, err, stats);
+  const bool ok = json::sax_parse(text, &reader, json::input_format_t::json, true, false);
+  if (ok) out = std::move(root);
+  return ok;
+}
+
+json parse_json(const std::string& text, const std::string& what, int max_depth) {
+  json out;
+  JsonReadError err;
+  if (read_json(text, max_depth, out, err)) return out;
+  switch (err.kind) {
+    case JsonReadError::Kind::TooDeep:
+      throw InputError(what, "is nested deeper than " + std::to_string(max_depth) + " levels");
+    case JsonReadError::Kind::DuplicateKey:
+      throw InputError(what, "\"" + err.where + "\" is given more than once (each key may appear once in an object)");
+    case JsonReadError::Kind::Syntax:
+    case JsonReadError::Kind::NumberOverflow:
+      break;
+  }
+  throw InputError(what, "is not valid JSON (" + err.detail + ")");
 }
 
 namespace field {

@@ -39,7 +39,28 @@ constexpr std::size_t kMaxPolygonVertices = 1000;
 constexpr int kMaxRandomCount = 100000;
 constexpr int kMaxJsonDepth = 32;
 
-// Parses JSON text with a nesting-depth limit; InputError on malformed text.
+// Why read_json refused a text.
+struct JsonReadError {
+  enum class Kind { Syntax, TooDeep, DuplicateKey, NumberOverflow };
+  Kind kind = Kind::Syntax;
+  // Where the reader was: the member or element being read ("params.n_samp", "[3].a");
+  // "" at the top level. For DuplicateKey, the repeated member.
+  std::string where;
+  std::string detail;  // the parser's own message (Syntax, NumberOverflow)
+};
+// The work a read did, for tests: one event per value, key and container end.
+struct JsonReadStats {
+  std::size_t events = 0;
+};
+// Parses JSON text in one pass, in time linear in its length (a SAX handler builds the
+// value; nlohmann's callback parser rescans a container on every object end, which is
+// quadratic in the length of an array of objects). Refuses more than `max_depth` open
+// containers (before building them), a key given twice in one object, and numbers that
+// overflow a double. True with `out` set, or false with `err` set.
+bool read_json(const std::string& text, int max_depth, json& out, JsonReadError& err, JsonReadStats* stats = nullptr);
+
+// read_json for files and CLI input: InputError naming `what` on malformed, too deep or
+// ambiguous (duplicate key) text.
 json parse_json(const std::string& text, const std::string& what = "body", int max_depth = kMaxJsonDepth);
 
 // The readers below throw InputError naming `field` (a path such as "map.points[3][0]").

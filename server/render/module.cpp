@@ -6,6 +6,7 @@
 #include "io/json_codec.h"
 
 #include <exception>
+#include <stdexcept>
 
 namespace hexplan::render {
 
@@ -22,6 +23,11 @@ void guarded(std::string& png, ModuleError& error, Draw draw) {
     const std::string what = e.what();
     const std::string prefix = e.field() + ": ";
     error.message = !e.field().empty() && what.rfind(prefix, 0) == 0 ? what.substr(prefix.size()) : what;
+  } catch (const std::invalid_argument& e) {
+    // What the planner library refuses in its input (a map over the shape-test limit, a
+    // terrain it cannot build): the input's fault, as the API's 422 says, not the renderer's.
+    error.kind = ModuleError::Input;
+    error.message = e.what();
   } catch (const std::exception& e) {
     error.kind = ModuleError::Other;
     error.message = e.what();

@@ -12,6 +12,7 @@ add_executable(http_tests
   hardening_test.cpp
   attack_test.cpp
   edges_test.cpp
+  probe_test.cpp
 )
 target_link_libraries(http_tests PRIVATE hexplan_http GTest::gtest_main hexplan_warnings)
 target_compile_definitions(http_tests PRIVATE HEXPLAN_BINARY="$<TARGET_FILE:hexplan>")

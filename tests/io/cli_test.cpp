@@ -90,6 +90,25 @@ TEST(Cli, PlanWritesJsonAndASummaryAndCheckAcceptsIt) {
   EXPECT_NE(ok.out.find("valid: "), std::string::npos);
 }
 
+// Issue 21 item 1: `hexplan check` of a 3 MB file of 10^6 empty objects ran for minutes
+// (nlohmann's callback parser is quadratic in them); read in one pass, it is refused as
+// any file that is not a plan object is, and so is the same file with a single object.
+TEST(Cli, CheckOfAMillionEmptyObjectsIsRefusedAsAnyNonPlan) {
+  std::string text = "[";
+  for (int i = 0; i < 1000000; ++i) text += i ? ",{}" : "{}";
+  text += "]";
+  const std::string many = tmp("million.json"), one = tmp("one.json");
+  hexplan::io::write_file_atomic(many, text);
+  hexplan::io::write_file_atomic(one, "[{}]");
+  const Result expected = run("check " + one);
+  ASSERT_EQ(expected.code, 2) << expected.out;
+  const Result r = run("check " + many);
+  EXPECT_EQ(r.code, expected.code) << r.out;
+  EXPECT_EQ(r.out, expected.out);
+  std::remove(many.c_str());
+  std::remove(one.c_str());
+}
+
 TEST(Cli, CheckReportsEachViolationWithStepAndLeg) {
   // Declare L2 broken at the start in a plan where it walks.
   for (const std::string preset : {"paper", "extended"}) {

@@ -54,6 +54,63 @@ TEST(JsonParse, RejectsDeepNestingAndBadText) {
   EXPECT_NE(error_of([&] { io::parse_json("{", "body"); }).find("body: is not valid JSON"), std::string::npos);
 }
 
+// Issue 21 item 1: nlohmann's callback parser rescanned the parent container at every
+// object end, so an array of n empty objects took O(n^2) (10^6 of them: minutes). The
+// reader is one pass: its work, counted in events, is one per value, key and container
+// end, whatever the shape, and the 3 MB text of 10^6 `{}` is read whole.
+TEST(JsonParse, AMillionEmptyObjectsAreReadInOnePass) {
+  const std::size_t n = 1000000;
+  std::string text = "[";
+  for (std::size_t i = 0; i < n; ++i) text += i ? ",{}" : "{}";
+  text += "]";
+  json out;
+  io::JsonReadError err;
+  io::JsonReadStats stats;
+  ASSERT_TRUE(io::read_json(text, 32, out, err, &stats)) << err.detail;
+  ASSERT_TRUE(out.is_array());
+  EXPECT_EQ(out.size(), n);
+  EXPECT_TRUE(out[n - 1].is_object() && out[n - 1].empty());
+  // start and end of each object, and of the array
+  EXPECT_EQ(stats.events, 2 * n + 2);
+  // Rejected by a codec the same way: the plan reader needs an object.
+  EXPECT_EQ(error_of([&] { io::plan_from_json(io::parse_json(text, "plan.json", 64)); }), "plan: must be an object");
+  // Objects with members: one event per key and per value on top.
+  std::string members = "[";
+  for (std::size_t i = 0; i < 1000; ++i) members += std::string(i ? "," : "") + "{\"a\":" + std::to_string(i) + ",\"b\":[]}";
+  members += "]";
+  stats = {};
+  ASSERT_TRUE(io::read_json(members, 32, out, err, &stats));
+  EXPECT_EQ(stats.events, 1000 * (2 + 2 + 1 + 2) + 2);
+  EXPECT_EQ(out[999]["a"], 999);
+  EXPECT_EQ(out, json::parse(members)) << "the same value as nlohmann's own parser";
+}
+
+TEST(JsonParse, DepthIsCountedInOpenContainers) {
+  const auto nested = [](int levels) { return std::string(static_cast<std::size_t>(levels), '[') + std::string(static_cast<std::size_t>(levels), ']'); };
+  EXPECT_NO_THROW(io::parse_json(nested(32), "body"));
+  EXPECT_EQ(error_of([&] { io::parse_json(nested(33), "body"); }), "body: is nested deeper than 32 levels");
+  json out;
+  io::JsonReadError err;
+  io::JsonReadStats stats;
+  // Refused as the 33rd container opens: nothing after it is read.
+  EXPECT_FALSE(io::read_json(std::string(200000, '['), 32, out, err, &stats));
+  EXPECT_EQ(err.kind, io::JsonReadError::Kind::TooDeep);
+  EXPECT_EQ(stats.events, 33u);
+}
+
+TEST(JsonParse, ADuplicateKeyIsRefusedNamingIt) {
+  EXPECT_EQ(error_of([&] { io::parse_json(R"({"params": {"n_samp": 1, "n_samp": 2}})", "body"); }),
+            "body: \"params.n_samp\" is given more than once (each key may appear once in an object)");
+  json out;
+  io::JsonReadError err;
+  EXPECT_FALSE(io::read_json(R"([{"a": 1}, {"b": [1, {"c": 1, "c": 1}]}])", 32, out, err));
+  EXPECT_EQ(err.kind, io::JsonReadError::Kind::DuplicateKey);
+  EXPECT_EQ(err.where, "[1].b[1].c");
+  // The same key in different objects is fine.
+  EXPECT_TRUE(io::read_json(R"({"a": {"a": 1}, "b": {"a": 2}})", 32, out, err));
+  EXPECT_EQ(out["b"]["a"], 2);
+}
+
 TEST(ParamsCodec, UnknownOutOfRangeAndNonNumbers) {
   EXPECT_EQ(error_of([] { io::params_from_json(json{{"nsamp", 3}}); }),
             "params.nsamp: is not a known parameter (see GET /api/params)");
