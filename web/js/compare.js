@@ -4,6 +4,7 @@
 // the rest wait for a slot.
 import { api } from './api.js';
 import { fmtCount } from './ui.js';
+import { plural } from './shown.js';
 
 export const COMPARE_COLOURS = {
   tripod: '#8d6e63', wave: '#9e9d24', 'free-gait': '#00897b', mcts: '#5e35b1',
@@ -14,7 +15,7 @@ const MAX_PARALLEL = 4;
 export class Compare {
   constructor(els, ctx) {
     this.els = els;   // {methods, grid, run, clear}
-    this.ctx = ctx;   // {body(method), doc, changed(), message(), open(id, method)}
+    this.ctx = ctx;   // {body(method), doc, changed(), message(), open(id, method), began(), committed(push)}
     this.entries = [];
     this.generation = 0;
     els.run.addEventListener('click', () => this.start());
@@ -49,6 +50,8 @@ export class Compare {
     this.clear();
     const gen = this.generation;
     this.entries = methods.map((m) => ({ method: m, status: 'waiting', id: null, result: null, plan: null, error: null, progress: null, done: false }));
+    this.ctx.began();        // the comparison belongs to the map shown now (shown.js)
+    this.ctx.committed(true);  // a new view: a history entry of its own
     this.render();
     let next = 0;
     const launch = async () => {
@@ -74,11 +77,40 @@ export class Compare {
         }
       }
       e.id = r.id; e.status = 'running';
+      if (gen === this.generation) this.ctx.committed(false);  // the entry names its runs
       this.render();
-      const limit = (body.params && body.params.time_limit_s) || SERVER_TIME_CAP_S;
+      await this.follow(e, gen, (body.params && body.params.time_limit_s) || SERVER_TIME_CAP_S);
+    } catch (err) {
+      e.status = 'error'; e.error = err.message; e.done = true;
+    }
+    if (gen === this.generation) { this.render(); this.ctx.changed(); }
+    this.ctx.changed();
+  }
+
+  // Shows a comparison again (a history entry's: its methods and run ids; ended runs are
+  // kept on the server's disk): each run is read back, and followed to its end if it is
+  // still going. A method without a run id never started: its card says so.
+  restore(methods, ids) {
+    this.clear();
+    const gen = this.generation;
+    this.entries = methods.map((m, i) => ({ method: m, status: ids[i] ? 'running' : 'error', id: ids[i] || null, result: null, plan: null, error: ids[i] ? null : 'not started: the page moved on before its turn', progress: null, done: !ids[i] }));
+    this.ctx.began();
+    this.render();
+    // followed in the background: the entry is shown at once, the results as they are read
+    Promise.all(this.entries.filter((e) => e.id).map(async (e) => {
+      try { await this.follow(e, gen, SERVER_TIME_CAP_S, 0); } catch (err) { e.status = 'error'; e.error = err.message; e.done = true; }
+      if (gen === this.generation) { this.render(); this.ctx.changed(); }
+    }));
+  }
+
+  // Follows run e.id to its end (polling its summary), at most its time limit plus
+  // END_SLACK_MS; past that it is cancelled and an error says so.
+  async follow(e, gen, limit, wait = 300) {
+    {
       const deadline = Date.now() + limit * 1000 + END_SLACK_MS;
       while (gen === this.generation) {
-        await sleep(300);
+        await sleep(wait);
+        wait = 300;
         if (Date.now() > deadline) {
           api.cancel(e.id).catch(() => {});
           throw new Error(`no result within ${Math.round((limit * 1000 + END_SLACK_MS) / 1000)} s (its time limit is ${limit} s): cancelled`);
@@ -91,16 +123,28 @@ export class Compare {
         }
         this.renderProgress(e);
       }
-    } catch (err) {
-      e.status = 'error'; e.error = err.message; e.done = true;
     }
-    if (gen === this.generation) { this.render(); this.ctx.changed(); }
-    this.ctx.changed();
   }
 
   renderProgress(e) {
     const el = this.els.grid.querySelector(`[data-method="${e.method}"] .m`);
-    if (el && e.progress) el.textContent = `running: ${e.progress.iterations} iterations, ${e.progress.steps} steps, ${(e.progress.advance || 0).toFixed(2)} m`;
+    if (el && e.progress) el.textContent = `running: ${plural(e.progress.iterations, 'iteration')}, ${plural(e.progress.steps, 'step')}, ${(e.progress.advance || 0).toFixed(2)} m`;
+  }
+  // The comparison's order: the runs that reached the goal first, fewer steps, then less
+  // planning time; then the others by how far they got. The best run is the first, and
+  // only when it reached the goal (an overshoot past the goal is no better than reaching it).
+  ranked() {
+    const r = this.entries.filter((e) => e.result);
+    return r.sort((a, b) => {
+      const A = a.result, B = b.result;
+      if (A.reached_goal !== B.reached_goal) return A.reached_goal ? -1 : 1;
+      if (A.reached_goal) return (A.steps - B.steps) || (A.planning_time_s - B.planning_time_s);
+      return (B.advance - A.advance) || (A.steps - B.steps);
+    });
+  }
+  best() {
+    const r = this.ranked();
+    return this.entries.length > 1 && r.length && r[0].result.reached_goal ? r[0] : null;
   }
   render() {
     const grid = this.els.grid;
@@ -138,8 +182,12 @@ export class Compare {
   table() {
     const t = document.createElement('table');
     t.className = 'compare';
-    const cols = [['method', null], ['adv. m', (r) => r.advance, 'max'], ['steps', (r) => r.steps], ['m/step', (r) => r.avg_step_length, 'max'],
+    // per column "best" only where more or less is better among runs that all reached the
+    // goal: fewer steps, a larger mean margin, less time (advance and m/step are not: past
+    // the goal a longer walk is an overshoot)
+    const cols = [['method', null], ['adv. m', (r) => r.advance], ['steps', (r) => r.steps, 'min'], ['m/step', (r) => r.avg_step_length],
       ['SM m', (r) => r.mean_margin, 'max'], ['time s', (r) => r.planning_time_s, 'min'], ['nodes', (r) => r.nodes]];
+    const bestRun = this.best();
     const head = document.createElement('tr');
     for (const [name] of cols) { const th = document.createElement('th'); th.textContent = name; head.appendChild(th); }
     t.appendChild(head);
@@ -149,9 +197,13 @@ export class Compare {
     for (const e of this.entries) {
       const tr = document.createElement('tr');
       tr.dataset.method = e.method;
+      if (e === bestRun) { tr.classList.add('best-run'); tr.title = 'best: reached the goal in the fewest steps (then the least time)'; }
       cols.forEach(([name, get, best]) => {
         const td = document.createElement('td');
-        if (!get) { td.textContent = e.method + (e.result && e.result.reached_goal ? ' ✓' : ''); td.style.color = COMPARE_COLOURS[e.method]; }
+        if (!get) {
+          td.textContent = e.method + (e.result && e.result.reached_goal ? ' ✓' : '');
+          td.style.color = COMPARE_COLOURS[e.method];
+        }
         else if (e.result) {
           const v = get(e.result);
           td.textContent = name === 'nodes' ? fmtCount(v) : Number.isInteger(v) ? String(v) : Number(v).toFixed(name === 'time s' ? 3 : 2);
@@ -215,12 +267,20 @@ export class Compare {
     return this.entries.filter((e) => e.plan).map((e) => ({ method: e.method, colour: COMPARE_COLOURS[e.method] || '#333', points: e.plan.states.map((s) => s.body) }));
   }
   snapshot() {
-    return this.entries.map((e) => ({ method: e.method, id: e.id, reached: e.result ? e.result.reached_goal : null, status: e.result ? e.result.status : e.status, advance: e.result ? e.result.advance : null, steps: e.result ? e.result.steps : null }));
+    const best = this.best();
+    return this.entries.map((e) => ({ method: e.method, id: e.id, reached: e.result ? e.result.reached_goal : null, status: e.result ? e.result.status : e.status, advance: e.result ? e.result.advance : null, steps: e.result ? e.result.steps : null, time: e.result ? e.result.planning_time_s : null, best: e === best, error: e.error }));
   }
 }
 
-export function summary(r) {
-  return `${r.status}: advance ${r.advance.toFixed(3)} m in ${r.steps} steps (${r.avg_step_length.toFixed(3)} m/step), margin ${r.mean_margin.toFixed(3)} m\n${r.planning_time_s.toFixed(3)} s (${r.time_per_step_ms.toFixed(2)} ms/step), ${r.nodes} nodes, ${r.rollouts} rollouts`;
+// A result in words. `from`: a continued run's first step (its plan keeps the old steps
+// 0..from; its planning time is the continuation's, so the time per step is over the new
+// steps only).
+export function summary(r, { from = 0 } = {}) {
+  const fresh = Math.max(0, r.steps - from);
+  const perStep = from > 0
+    ? `${fresh ? (1000 * r.planning_time_s / fresh).toFixed(2) : '—'} ms/step over the ${plural(fresh, 'new step')} from step ${from}`
+    : `${r.time_per_step_ms.toFixed(2)} ms/step`;
+  return `${r.status}: advance ${r.advance.toFixed(3)} m in ${plural(r.steps, 'step')} (${r.avg_step_length.toFixed(3)} m/step), margin ${r.mean_margin.toFixed(3)} m\n${r.planning_time_s.toFixed(3)} s (${perStep}), ${r.nodes} nodes, ${plural(r.rollouts, 'rollout')}`;
 }
 const sleep = (ms) => new Promise((res) => setTimeout(res, ms));
 const SLOT_WAIT_MS = 60000;      // waiting for one of the server's run slots (429)

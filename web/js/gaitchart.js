@@ -64,6 +64,41 @@ export class GaitChart {
   draw() {
     const ctx = this.ctx;
     ctx.setTransform(this.dpr, 0, 0, this.dpr, 0, 0);
+    this.paint(ctx, this.w, this.h, this.cursor, this.hoverCol);
+  }
+
+  // The exported picture of the chart: the same cells and colours as the page (held up
+  // grey, broken red), with a title and a legend, as a PNG blob.
+  picture(title, { width = 1400, height = 360 } = {}) {
+    const cv = document.createElement('canvas');
+    const scale = 2, top = 30, bottom = 26;
+    cv.width = width * scale; cv.height = height * scale;
+    const ctx = cv.getContext('2d');
+    ctx.setTransform(scale, 0, 0, scale, 0, 0);
+    ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, width, height);
+    ctx.fillStyle = '#1b1b1b'; ctx.font = 'bold 13px "DejaVu Sans", sans-serif'; ctx.textBaseline = 'middle'; ctx.textAlign = 'left';
+    ctx.fillText(title, 8, top / 2);
+    ctx.translate(0, top);
+    this.paint(ctx, width, height - top - bottom, -1, -1);
+    // legend
+    ctx.translate(0, height - top - bottom);
+    let x = LEFT;
+    ctx.font = '11px "DejaVu Sans", sans-serif'; ctx.textAlign = 'left';
+    for (const [name, key] of [['support', 'support'], ['swing', 'swing'], ['broken', 'broken'], ['held up (no foothold)', 'held']]) {
+      ctx.fillStyle = COLOURS[key]; ctx.fillRect(x, 8, 12, 10);
+      ctx.fillStyle = '#333'; ctx.fillText(name, x + 16, 13);
+      x += 28 + ctx.measureText(name).width;
+    }
+    return new Promise((res, rej) => cv.toBlob((b) => (b ? res(b) : rej(new Error('the gait chart could not be drawn'))), 'image/png'));
+  }
+
+  paint(ctx, W, H, cursor, hover) {
+    const saved = [this.w, this.h];
+    [this.w, this.h] = [W, H];
+    try { this.paintCells(ctx, cursor, hover); } finally { [this.w, this.h] = saved; }
+  }
+
+  paintCells(ctx, cursor, hover) {
     ctx.fillStyle = '#fff'; ctx.fillRect(0, 0, this.w, this.h);
     const { cw, rh } = this.geometry();
     ctx.font = 'bold 10px "DejaVu Sans", sans-serif'; ctx.textBaseline = 'middle'; ctx.textAlign = 'right';
@@ -89,8 +124,8 @@ export class GaitChart {
       ctx.strokeStyle = colour; ctx.lineWidth = width;
       ctx.strokeRect(LEFT + (k - 1) * cw - 0.5, TOP - 0.5, Math.max(2, cw) + 1, rh * 6 + 1);
     };
-    mark(this.hoverCol, 'rgba(36,99,214,0.7)', 1.5);
-    mark(this.cursor, '#2463d6', 2);
+    mark(hover, 'rgba(36,99,214,0.7)', 1.5);
+    mark(cursor, '#2463d6', 2);
     // step axis
     ctx.fillStyle = '#5f6b7a'; ctx.font = '9px "DejaVu Sans", sans-serif'; ctx.textAlign = 'center'; ctx.textBaseline = 'top';
     const every = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000].find((e) => e * cw >= 24) || 1000;

@@ -25,9 +25,11 @@ export function installLegPanel(ctx) {
   function toggleLeg(n) {
     if (ctx.run.active) { message('Legs cannot change during a run: cancel it first.', 'error'); return; }
     if (app.broken.has(n)) app.broken.delete(n); else app.broken.add(n);
-    if (ctx.run.plan || ctx.run.run) ctx.runs.clearRunView();
+    // the shown run was planned with the other legs: it goes, and that is a change of view
+    // (a new history entry: Back shows the run again)
+    const dropped = ctx.shown.legsChanged();
     update();
-    ctx.url.save();
+    ctx.url.save(dropped);
   }
 
   function update() {

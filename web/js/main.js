@@ -2,6 +2,9 @@
 // page. The panels (mappanel, legpanel, runpanel, searchpanel, playbackpanel, urlsync)
 // reach each other through `ctx` at call time; this module holds the application state,
 // what is drawn where (the current plan, robot, legs and pose), the keyboard and start-up.
+// What the page shows now (the map the results belong to, the run, the comparison, the
+// selection, the history entry) has one owner, shown.js: every change of map, run or
+// method goes through it.
 import { api } from './api.js';
 import { $, $$, toast } from './ui.js';
 import { MapDoc, emptyMap } from './mapmodel.js';
@@ -22,6 +25,7 @@ import { installRunPanel } from './runpanel.js';
 import { installSearchPanel } from './searchpanel.js';
 import { installPlaybackPanel } from './playbackpanel.js';
 import { installUrlSync } from './urlsync.js';
+import { installShown } from './shown.js';
 
 const app = {
   doc: new MapDoc(emptyMap()),
@@ -46,6 +50,7 @@ const methods = new MethodPanel({ select: $('#method-select'), help: $('#method-
 
 const run = new RunController({
   changed: () => ctx.runs.update(),
+  begun: () => ctx.shown.runBegun(),
   tree: () => { treeView.hl = run.highlights; treeView.invalidateData(); ctx.search.updateTreeStats(); },
   states: (states) => ctx.runs.onLiveStates(states),
   gait: (rows) => { if (rows) gait.set(rows); else gait.clear(); },
@@ -78,11 +83,15 @@ const compare = new Compare({ methods: $('#compare-methods'), grid: $('#compare-
   changed: () => view.invalidate(),
   message: (t, k) => ctx.toast(t, k),
   open: (id, method) => { showTab('search'); ctx.runs.openRun(id, method); },
+  began: () => ctx.shown.compareBegun(),
+  committed: (push) => ctx.url.save(push),
 });
 
 // ---- what is drawn: the current plan, robot, legs and pose ----------------------------
-function currentPlan() { return run.plan; }
+// Only a run of the map shown now is drawn (shown.js stamps each run with its map).
+function currentPlan() { return ctx.shown.current() ? run.plan : null; }
 function currentStates() {
+  if (!ctx.shown.current()) return null;
   const p = currentPlan();
   if (p) return p.states;
   return run.states.length ? run.states.filter(Boolean) : null;
@@ -127,9 +136,12 @@ ctx.runs = installRunPanel(ctx);
 ctx.search = installSearchPanel(ctx);
 ctx.playback = installPlaybackPanel(ctx);
 ctx.url = installUrlSync(ctx);
+ctx.shown = installShown(ctx);
+ctx.showTab = showTab;
+app.doc.onChange((reason) => ctx.shown.mapChanged(reason));
 
 installMapLayers(view, {
-  comparePaths: () => compare.paths(),
+  comparePaths: () => (ctx.shown.compareCurrent() ? compare.paths() : []),
   states: () => currentStates(),
   layers: app.layers,
   ghosts: () => app.ghosts,

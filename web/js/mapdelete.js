@@ -1,7 +1,9 @@
 // The map picker's Delete button: deletes the selected saved map on the server
 // (DELETE /api/maps/{name}, docs/api.md) after a confirmation, then drops it from the
 // picker. Built-in maps cannot be deleted: the button is disabled for them. Self-contained:
-// it watches the picker (the map panel rebuilds its options) and needs nothing else.
+// it watches the picker (the map panel rebuilds its options) and tells the page with a
+// `hexplan:map-deleted` event (detail: the name), on which the map panel marks the open
+// map unsaved, rewrites the address and says what happened.
 import { api } from './api.js';
 
 const select = document.getElementById('map-select');
@@ -30,6 +32,7 @@ async function onDelete() {
     o.remove();
     if (group && !group.children.length) group.remove();
     select.value = '';  // the map stays open in the editor, now unsaved
+    document.dispatchEvent(new CustomEvent('hexplan:map-deleted', { detail: o.value }));
   } catch (e) {
     window.alert(`Could not delete "${o.value}": ${e.message}`);
   }

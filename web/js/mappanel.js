@@ -36,15 +36,18 @@ export function installMapPanel(ctx) {
     sel.value = select !== undefined ? select : doc.source || '';
   }
 
-  async function loadMap(name, { quiet = false } = {}) {
+  // `push`: the user chose another map, a change of view (a new history entry); a map
+  // loaded for a history entry or a link replaces the entry.
+  async function loadMap(name, { quiet = false, push = false } = {}) {
     try {
       const m = await api.map(name);
       // the random field first: a failure leaves the current map as it is
       const random = m.random ? await fetchRandom(m.random.count, m.random.seed) : null;
       doc.replace(m, name, `load ${name}`);
+      app.mapOrigin = name;
       if (random) doc.setRandomPoints(m.random.count, m.random.seed, random.points || []);
       $('#map-name').value = builtin(name) ? '' : name;
-      afterMapLoad();
+      afterMapLoad(push);
       if (!quiet) toast(`Loaded ${name}${doc.undoStack.length ? ' (Ctrl+Z brings the previous map back)' : ''}.`, 'info', 2500);
       return true;
     } catch (e) {
@@ -73,11 +76,11 @@ export function installMapPanel(ctx) {
     }
   }
 
-  function afterMapLoad() {
+  function afterMapLoad(push = false) {
     view.fit();
     ctx.runs.clearRunView();
     updateMapUi();
-    ctx.url.save();
+    ctx.url.save(push);
   }
 
   async function saveMap() {
@@ -90,6 +93,10 @@ export function installMapPanel(ctx) {
     }
     $('#map-name').classList.remove('bad');
     if (builtin(name)) { toast(`"${name}" is a built-in map: save under another name.`, 'error'); return; }
+    // another saved map of that name is replaced only when the user says so (saving the map
+    // opened from it again asks nothing)
+    if (app.mapList.some((m) => m.name === name) && app.mapOrigin !== name
+      && !window.confirm(`A saved map named "${name}" exists on the server. Replace it with this map?`)) { toast(`Not saved: "${name}" is kept as it was.`, 'info'); return; }
     const problem = validateMap(doc.map);
     if (problem) { toast(`Not saved: ${problem}`, 'error'); return; }
     const body = { ...structuredClone(doc.map), name };
@@ -99,6 +106,7 @@ export function installMapPanel(ctx) {
     try {
       const r = await api.saveMap(name, body);
       if (doc.version === version) { doc.map.name = name; doc.markSaved(name); }
+      app.mapOrigin = name;
       await refreshMapList(doc.version === version ? name : '');
       toast(`Saved "${r.name || name}".`, 'ok');
       updateMapUi();
@@ -120,14 +128,18 @@ export function installMapPanel(ctx) {
       let m;
       try { m = JSON.parse(text); } catch (e) { throw new Error(`${file.name} is not valid JSON (${e.message})`); }
       if (!m || m.format !== 'hexplan.map/1') throw new Error(`${file.name}: format must be "hexplan.map/1"`);
+      // a map says where it lies and where the robot starts and goes: nothing is made up
+      const missing = ['bounds', 'start', 'goal'].filter((k) => !m[k] || typeof m[k] !== 'object');
+      if (missing.length) throw new Error(`${file.name}: it has no ${missing.join(', ')} (a hexplan.map/1 map needs bounds, start and goal)`);
       const draft = { ...emptyMap(), ...m };
       const problem = validateMap({ ...draft, points: draft.points || [], regions: draft.regions || [], holes: draft.holes || [] });
       if (problem) throw new Error(`${file.name}: ${problem}`);
       const random = draft.random ? await fetchRandom(draft.random.count, draft.random.seed) : null;
       doc.replace(draft, null, `import ${file.name}`);
+      app.mapOrigin = null;
       if (random) doc.setRandomPoints(draft.random.count, draft.random.seed, random.points || []);
       $('#map-name').value = (m.name && validName(m.name) && !builtin(m.name)) ? m.name : '';
-      afterMapLoad();
+      afterMapLoad(true);
       doc.savedVersion = -1; // imported: not saved on the server yet
       updateMapUi();
       toast(`Imported ${file.name}.`, 'ok');
@@ -144,10 +156,10 @@ export function installMapPanel(ctx) {
       const r = await fetchRandom(count, seed);
       doc.setRandomPoints(count, seed, r.points || []);
       const problem = doc.apply(`random field ${count}`, (m) => {
+        // the listed footholds are replaced; the drawn regions and holes stay (as the
+        // button's tooltip says)
         m.random = { count, seed };
         m.points = [];
-        m.regions = [];
-        m.holes = [];
         m.description = `the paper's random foothold field: ${count} points, seed ${seed}`;
         if (r.bounds) m.bounds = r.bounds;
         if (r.resolution) m.resolution = r.resolution;
@@ -203,6 +215,18 @@ export function installMapPanel(ctx) {
     view.invalidate();
   }
 
+  // A saved map was deleted on the server: the list drops it; when it is the open map, the
+  // map stays in the editor as an unsaved one and the address no longer names it.
+  async function onDeleted(name) {
+    app.mapList = app.mapList.filter((m) => m.name !== name);
+    if (app.mapOrigin === name) app.mapOrigin = null;
+    if (doc.source === name) { doc.source = null; doc.savedVersion = -1; }
+    if ($('#map-name').value.trim() === name) $('#map-name').value = '';
+    toast(`Deleted "${name}" from the server${doc.source ? '' : ': the map stays open, unsaved'}.`, 'info', 4000);
+    updateMapUi();
+    ctx.url.save();
+  }
+
   function undo() {
     if (ctx.run.active) return;
     const label = doc.undo();
@@ -217,7 +241,7 @@ export function installMapPanel(ctx) {
   }
 
   function bind() {
-    $('#map-select').addEventListener('change', (e) => { if (e.target.value) loadMap(e.target.value); });
+    $('#map-select').addEventListener('change', (e) => { if (e.target.value) loadMap(e.target.value, { push: true }); });
     $('#save-map').addEventListener('click', saveMap);
     $('#export-map').addEventListener('click', exportMap);
     $('#import-map').addEventListener('change', (e) => { const f = e.target.files[0]; if (f) importMap(f); e.target.value = ''; });
@@ -229,6 +253,7 @@ export function installMapPanel(ctx) {
     $('#clear-map').addEventListener('click', clearMap);
     $('#random-go').addEventListener('click', randomField);
     doc.onChange(() => { $('#map-dirty').hidden = !doc.dirty; });
+    document.addEventListener('hexplan:map-deleted', (e) => onDeleted(e.detail));
   }
 
   return { refreshMapList, loadMap, saveMap, updateMapUi, undo, redo, builtin, bind };

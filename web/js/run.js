@@ -63,6 +63,7 @@ export class RunController {
     this.error = null;
     this.run = null;
     this.finishedId = null;
+    this.uiStatus = 'idle';  // no run on view: the pill says so (never the last run's word)
     this.hooks.gait(null);
     this.hooks.tree();
     this.hooks.caption('');
@@ -81,6 +82,7 @@ export class RunController {
   // `known`: what the page knows of the run besides the server ({continued, request}).
   async open(id, method, known = {}) {
     this.reset();
+    this.hooks.begun();
     this.busy = true;
     this.hooks.changed();
     try {
@@ -108,6 +110,7 @@ export class RunController {
   // body: the POST /api/runs body. Returns true when created.
   async start(body) {
     this.reset();
+    this.hooks.begun();
     this.params = body.params || {};
     this.method = body.method;
     this.finishedId = null;
@@ -190,7 +193,8 @@ export class RunController {
     if (s === 'running') return 'running';
     if (s === 'paused') return 'paused';
     if (s === 'error') return 'error';
-    if (s === 'finished' || s === 'cancelled') return 'finished';
+    if (s === 'finished') return 'finished';
+    if (s === 'cancelled') return 'cancelled';
     return 'idle';
   }
 
@@ -447,7 +451,8 @@ export class RunController {
     this.run.result = r.result || this.run.result;
     this.plan = r.plan || null;
     if (this.stream) { this.stream.close(); this.stream = null; }
-    this.setStatus(r.status === 'error' ? 'error' : 'finished');
+    const cancelled = r.status === 'cancelled' || (r.result && r.result.status === 'cancelled');
+    this.setStatus(r.status === 'error' ? 'error' : cancelled ? 'cancelled' : 'finished');
     this.hooks.finished(r);
   }
 }

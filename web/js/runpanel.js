@@ -6,6 +6,7 @@ import { $, $$, toast, fmt, fmtCount, download, downloadBlob, setText, setDisabl
 import { validateMap } from './mapmodel.js';
 import { NONE } from './tree.js';
 import { summary } from './compare.js';
+import { plural } from './shown.js';
 
 export function installRunPanel(ctx) {
   const { app, view, run, player, methods, gait } = ctx;
@@ -34,7 +35,9 @@ export function installRunPanel(ctx) {
     return true;
   }
 
-  async function startRun(mode) {
+  // `push`: a run the user starts is a new history entry (Back shows the view before it); a
+  // run planned again for an entry (urlsync.restore) replaces it.
+  async function startRun(mode, { push = false } = {}) {
     if (!preflight()) return false;
     app.ghosts = [];
     app.selectedNode = NONE;
@@ -45,14 +48,14 @@ export function installRunPanel(ctx) {
     run.brokenAtStart = body.broken_legs || [];
     const ok = await run.start(body);
     updateRunUi();
-    ctx.url.save();
+    ctx.url.save(push);
     return ok;
   }
   async function onRun() {
     if (run.busy) return;
     if (run.active && run.run.mode === 'step' && run.run.status === 'paused') { await run.pauseOrResume(); return; }
     if (run.active) return;
-    await startRun('run');
+    await startRun('run', { push: true });
   }
   async function onStep(n) {
     if (run.busy) return;
@@ -63,7 +66,7 @@ export function installRunPanel(ctx) {
         const how = run.run.result ? run.run.result.status : run.run.status;
         toast(`The last run has ended (${how}): Step starts a new step-mode run from the start.`, 'info', 5000);
       }
-      if (!(await startRun('step'))) return;
+      if (!(await startRun('step', { push: true }))) return;
     }
     await run.step(n);
   }
@@ -170,9 +173,10 @@ export function installRunPanel(ctx) {
     view.invalidate();
   }
 
-  // Shows a run that already exists on the server (a compared plan) in the main view.
-  async function openRun(id, method) {
-    if (run.active) { toast('Cancel the current run before opening another.', 'error'); return; }
+  // Shows a run that already exists on the server (a compared plan) in the main view: a new
+  // history entry (Back returns to the comparison), unless it is an entry being shown again.
+  async function openRun(id, method, { push = true } = {}) {
+    if (run.active) { toast('Cancel the current run before opening another.', 'error'); return false; }
     app.ghosts = [];
     app.selectedNode = NONE;
     app.followLive = true;
@@ -180,10 +184,12 @@ export function installRunPanel(ctx) {
     player.clear();
     const ok = await run.open(id, method);
     if (ok) {
+      run.run.opened = true;  // the entry names it (shown.entryState): Forward opens it again
       methods.method = method;
       updateRunUi();
-      ctx.url.save();
+      ctx.url.save(push);
     }
+    return ok;
   }
 
   function updateRunUi() {
@@ -212,8 +218,8 @@ export function installRunPanel(ctx) {
     const width = `${p ? Math.min(100, (100 * (p.advance || 0)) / goalDist) : 0}%`;
     if ($('#progress-bar').style.width !== width) $('#progress-bar').style.width = width;
     setText($('#progress-text'), p
-      ? `iteration ${p.iterations} · ${fmtCount(p.nodes)} nodes · ${p.steps} steps · advance ${fmt(p.advance, 2)} m · frontier ${fmt(p.frontier, 2)} m · ${fmt(p.elapsed_s, 1)} s`
-      : r ? `${r.method}: starting…` : 'no run');
+      ? `iteration ${p.iterations} · ${fmtCount(p.nodes)} nodes · ${plural(p.steps, 'step')} · advance ${fmt(p.advance, 2)} m · frontier ${fmt(p.frontier, 2)} m · ${fmt(p.elapsed_s, 1)} s`
+      : r ? `${r.method}: starting…` : ctx.shown.note ? 'no run: the map changed' : 'no run');
     setText($('#run-id'), r ? `${r.id} · ${r.method} · ${r.mode} mode` : '');
     // metrics
     const res = (run.plan && run.plan.result) || (r && r.result);
@@ -228,13 +234,16 @@ export function installRunPanel(ctx) {
       head.className = res.status;
       head.textContent = `${r ? r.method : ''} ${res.status}${res.reached_goal ? ' (goal reached)' : ''}`;
       metrics.appendChild(head);
-      metrics.appendChild(document.createTextNode(`\n${summary(res)}\n${res.reason || ''}`));
+      // a continued run's time is the continuation's: per step over its new steps only
+      const from = r && r.continued ? r.continued.step : 0;
+      metrics.appendChild(document.createTextNode(`\n${summary(res, { from })}\n${res.reason || ''}`));
     } else if (st === 'error' && run.error) {
       metrics.dataset.key = '';
       setText(metrics, `error: ${run.error.message}`);
     } else {
       metrics.dataset.key = '';
-      setText(metrics, '');
+      // a result dropped because the map changed says so (shown.js), never silently
+      setText(metrics, r ? '' : ctx.shown.note);
     }
     // exports: only an ended run with a plan
     const canExport = !!(run.plan && r && !active);
@@ -254,10 +263,20 @@ export function installRunPanel(ctx) {
   }
 
   // ---- exports ----------------------------------------------------------------------------
+  // Names that tell plans apart: the map, method and seed, the legs broken from the start
+  // (broken5) and those broken mid-walk with their step (L5at10), and a continuation's
+  // start (from12).
   function exportName(ext) {
     const r = run.run;
-    const map = app.doc.source || 'map';
-    return `hexplan-${map}-${r.method}-seed${r.seed ?? seedValue()}.${ext}`;
+    const p = run.plan || {};
+    const map = app.doc.source || (p.map && p.map.name) || 'map';
+    const start = (p.broken_legs || []).slice().sort((a, b) => a - b);
+    const mid = (p.faults || []).filter((f) => f.step > 0 && !start.includes(f.leg)).map((f) => `L${f.leg}at${f.step}`);
+    const parts = [`hexplan-${map}`, r.method, `seed${r.seed ?? seedValue()}`];
+    if (start.length) parts.push(`broken${start.join('')}`);
+    parts.push(...mid);
+    if (r.continued) parts.push(`from${r.continued.step}`);
+    return `${parts.join('-')}.${ext}`;
   }
   function exportPlan() {
     if (!run.plan) return;
@@ -272,7 +291,9 @@ export function installRunPanel(ctx) {
     const btn = $('#export-image');
     btn.disabled = true;
     try {
-      const blob = await api.image(r.id, q.toString());
+      // the gait chart is drawn here, as the page shows it (a leg held up for want of a
+      // foothold grey, a broken one red); the other views are the server's rendering
+      const blob = v === 'gait' ? await gait.picture(`Gait chart: ${r.method} on ${app.doc.source || 'the map'}, ${plural(gait.columns.length, 'step')}`) : await api.image(r.id, q.toString());
       downloadBlob(exportName(`${v}.png`).replace('.png', player.n && q.has('step') ? `-step${player.step}.png` : '.png'), blob);
       toast(`Downloaded the ${v} picture${q.has('step') ? ` at step ${player.step}` : ''}.`, 'ok', 2500);
     } catch (e) {

@@ -5,6 +5,7 @@ import { api } from './api.js';
 import { $, $$, fmt, fmtCount, setText, setHtml, setDisabled } from './ui.js';
 import { NONE } from './tree.js';
 import { fastChoice } from './caption.js';
+import { plural } from './shown.js';
 
 const f3 = (v) => (Number.isFinite(v) ? v.toFixed(3) : '∞');
 const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' }[c]));
@@ -53,7 +54,7 @@ export function installSearchPanel(ctx) {
   function defaultCaption() {
     const r = run.run;
     if (r && r.mode === 'run' && run.active) return 'Planning to the end: the tree grows live from the event stream. The phases of each iteration (select, expand, rollout, backup) are streamed only in step mode: use <b>Step</b> to follow them.';
-    if (r && !run.active && run.plan) return `Finished: ${run.plan.states.length - 1} steps committed. Click a node to see its numbers and position on the map; scrub the timeline or press <b>Space</b> to replay the plan.`;
+    if (r && !run.active && run.plan) return `${run.uiStatus === 'cancelled' ? 'Cancelled' : 'Finished'}: ${plural(run.plan.states.length - 1, 'step')} committed. Click a node to see its numbers and position on the map; scrub the timeline or press <b>Space</b> to replay the plan.`;
     return methods.isSearch()
       ? 'Press <b>Step 1</b> to run one iteration of the search phase by phase; the caption explains each phase.'
       : 'This method is a gait, not a search: each step is one transition. Pick an MCTS method to see a tree.';

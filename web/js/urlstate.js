@@ -42,9 +42,10 @@ export function readUrl() {
   return out;
 }
 
-// Writes the hash; `push` makes it a new history entry (a continued run: Back returns to
-// the run it continues), otherwise the current entry is replaced.
-export function writeUrl(s, push = false) {
+// Writes the hash and the entry's state (shown.js: what the hash cannot hold, e.g. the
+// comparison); `push` makes it a new history entry (a change of view: Back returns to the
+// one before), otherwise the current entry is replaced.
+export function writeUrl(s, push = false, state = null) {
   const h = new URLSearchParams();
   if (s.map) h.set('map', s.map);
   if (s.method) h.set('method', s.method);
@@ -58,7 +59,7 @@ export function writeUrl(s, push = false) {
   }
   if (s.step !== null && s.step !== undefined) h.set('step', String(s.step));
   const hash = '#' + h.toString().replace(/%2C/g, ',').replace(/%3A/g, ':').replace(/%40/g, '@');
-  if (hash === location.hash) return;
-  if (push) history.pushState(null, '', hash);
-  else history.replaceState(null, '', hash);
+  if (!push && hash === location.hash && JSON.stringify(state) === JSON.stringify(history.state)) return;
+  if (push) history.pushState(state, '', hash);
+  else history.replaceState(state, '', hash);
 }

@@ -63,7 +63,7 @@ test('step mcts 10 iterations, then one phase by phase', async () => {
     assert.equal(run2.body.progress.nodes, 12);
     // cancel ends it
     await page.getByTestId('cancel-button').click();
-    await waitState(page, (s) => s.status === 'finished');
+    await waitState(page, (s) => s.status === 'cancelled');
     assert.deepEqual(errors, []);
   } finally {
     await app.close();
@@ -102,7 +102,7 @@ test('pause, resume and cancel a running search', async () => {
     s = await waitState(page, (s) => s.status === 'running');
     assert.equal((await api('GET', `/api/runs/${s.run.id}`)).body.status, 'running');
     await page.getByTestId('cancel-button').click();
-    s = await waitState(page, (s) => s.status === 'finished' && s.run.result);
+    s = await waitState(page, (s) => s.status === 'cancelled' && s.run.result);
     assert.equal(s.run.result.status, 'cancelled');
     assert.match(await page.getByTestId('metrics').textContent(), /cancelled/);
     assert.deepEqual(errors, []);

@@ -117,7 +117,7 @@ for (const [label, viewport] of Object.entries(VIEWPORTS)) {
       }
       await reachAll(page);
       await click(page, '#cancel');
-      await waitState(page, (s) => s.status === 'finished');
+      await waitState(page, (s) => s.status === 'cancelled');
     } finally {
       await app.close();
     }
@@ -144,7 +144,7 @@ for (const [label, viewport] of Object.entries(VIEWPORTS)) {
       // one iteration may already reach the goal on flat; otherwise cancel the stepped run
       if (s.status === 'paused') {
         await click(page, '#cancel');
-        await waitState(page, (s) => s.status === 'finished');
+        await waitState(page, (s) => s.status === 'cancelled');
       }
     } finally {
       await app.close();

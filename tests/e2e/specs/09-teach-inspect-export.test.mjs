@@ -65,7 +65,7 @@ test('Sliding-MCTS stepped: the UCB table, J terms, and a clicked node drawn fro
     assert.match(await page.getByTestId('node-info').textContent(), new RegExp(`node ${id} +parent ${s.nodeState.parent}`));
     assert.match(await page.getByTestId('node-info').textContent(), /stability margin/);
     await page.getByTestId('cancel-button').click();
-    await waitState(page, (s) => s.status === 'finished');
+    await waitState(page, (s) => s.status === 'cancelled');
   } finally {
     await app.close();
   }
@@ -84,7 +84,7 @@ test('standard MCTS stepped: the pass rule and the rollout verdict', async () =>
     // the verdict follows the backup's score (1 pass, 0 no pass)
     assert.match(text, s.teach.backup.score >= 0.5 ? /pass \(1\)/ : /no pass \(0\)/);
     await page.getByTestId('cancel-button').click();
-    await waitState(page, (s) => s.status === 'finished');
+    await waitState(page, (s) => s.status === 'cancelled');
   } finally {
     await app.close();
   }

@@ -36,7 +36,7 @@ test('a zoomed tree view follows the sliding root', async () => {
     // and the root is inside the canvas (not off in a blank region)
     assert.ok(after[0] >= 0 && after[0] <= box.width && after[1] >= 0 && after[1] <= box.height);
     await page.getByTestId('cancel-button').click();
-    await waitState(page, (s) => s.status === 'finished');
+    await waitState(page, (s) => s.status === 'cancelled');
   } finally {
     await app.close();
   }
