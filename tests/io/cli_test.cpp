@@ -360,3 +360,25 @@ TEST(Cli, FaultsOverAFamilyWritesItsTablesAndClassifiesEachRun) {
       << summary;
   std::filesystem::remove_all(out);
 }
+
+// A plan whose map needs more shape tests than the terrain's limit (docs/api.md: the API
+// answers 422): `render` refuses it as bad input, exit 2 with the terrain's message, not 1
+// (reserved for the renderer's own failures). The map: a 100 x 20 m region at resolution
+// 0.1 (1000 x 200 grid points) under 300 holes each over all of it: 300 x 2e5 = 6e7 tests,
+// past the limit of 5e7.
+TEST(Cli, RenderOfAPlanWhoseMapIsPastTheShapeLimitIsBadInput) {
+  const std::string plan_path = tmp("shape-limit-plan.json");
+  ASSERT_EQ(run("plan --map flat --method tripod --preset paper --out " + plan_path).code, 0);
+  auto plan = hexplan::io::parse_json(hexplan::io::read_file(plan_path));
+  auto& map = plan["map"];
+  map["bounds"] = {{"xmin", -1}, {"xmax", 100}, {"ymin", -1}, {"ymax", 20}};
+  map["resolution"] = 0.1;
+  map["regions"] = nlohmann::json::array({{{"shape", "rect"}, {"min", {0, 0}}, {"max", {99.9, 19.9}}}});
+  map["holes"] = nlohmann::json::array();
+  for (int k = 0; k < 300; ++k) map["holes"].push_back({{"shape", "rect"}, {"min", {0, 0}}, {"max", {99.9, 19.9}}});
+  hexplan::io::write_file_atomic(plan_path, plan.dump());
+  const Result r = run("render --plan " + plan_path + " --out " + tmp("shape-limit.png"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("50000000 shape tests"), std::string::npos) << r.out;
+  std::filesystem::remove(plan_path);
+}
