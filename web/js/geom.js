@@ -135,21 +135,109 @@ export function supportGeometry(feet, support, cog, bmMin) {
   return { hull, reduced, margin };
 }
 
-// Whether the robot can stand at the start with these legs broken (docs/model.md §6.6): the
-// usable legs' nominal feet must hold the COG at least bm_min inside. Returns a sentence
-// when it cannot, or null.
+// Whether the robot can stand at the start with these legs up (docs/model.md §6.6, the
+// paper's start, `fault_standing` 0): the usable legs' nominal feet must hold the COG at
+// least bm_min inside. Returns null when they do, else {usable, margin} (legs 1-6, m; the
+// margin negative when the COG lies outside their polygon, -Infinity for fewer than three).
 export function standProblem(robot, broken, bmMin) {
   const usable = [];
   for (let i = 0; i < LEGS; i++) if (!broken.has(i + 1)) usable.push(i);
-  if (usable.length === 0) return 'all six legs are broken';
-  if (usable.length < 3) return `only ${usable.length} usable leg${usable.length === 1 ? '' : 's'}: at least three must support the body`;
+  if (usable.length < 3) return { usable: usable.map((i) => i + 1), margin: -Infinity };
   const feet = nominalFeet(robot, [0, 0, 0]);
   const hull = convexHull(usable.map((i) => feet[i]));
   const sm = stabilityMargin(hull, [0, 0]);
-  if (sm < bmMin) {
-    return `the robot cannot stand: the COG is ${sm.toFixed(3)} m inside the usable legs' polygon, less than bm_min ${bmMin} m (the plan will end at step 0 as stuck)`;
+  return sm < bmMin ? { usable: usable.map((i) => i + 1), margin: sm } : null;
+}
+
+// The COG's margin in the convex hull of n points (planner/geometry/polygon.cpp
+// hull_margin): over every ordered pair that is a hull edge (the other points on its left),
+// the least signed distance of p to it (positive inside). Coincident points add no edge.
+function hullMargin(pts, p) {
+  const n = pts.length;
+  if (n < 2) return -Infinity;
+  let sm = Infinity;
+  for (let a = 0; a < n; a++) {
+    for (let b = 0; b < n; b++) {
+      if (a === b) continue;
+      const ex = pts[b][0] - pts[a][0], ey = pts[b][1] - pts[a][1];
+      const len2 = ex * ex + ey * ey;
+      if (len2 === 0) continue;
+      const inv = 1 / Math.sqrt(len2);
+      let edge = true;
+      for (let c = 0; c < n && edge; c++) {
+        edge = c === a || c === b || (ex * (pts[c][1] - pts[a][1]) - ey * (pts[c][0] - pts[a][0])) * inv >= -1e-9;
+      }
+      if (edge) sm = Math.min(sm, (ex * (p[1] - pts[a][1]) - ey * (p[0] - pts[a][0])) * inv);
+    }
   }
-  return null;
+  return sm;
+}
+
+// Grid points of leg i's workspace sector, body at the origin (g radii x g bearings,
+// boundaries included), as planner/gait/stance.cpp's sector_grid.
+function sectorGrid(robot, i, g) {
+  const f = legFrame(robot, [0, 0, 0], i);
+  const half = rad(robot.workspace_half_angle_deg);
+  const out = [];
+  for (let a = 0; a < g; a++) {
+    for (let r = 0; r < g; r++) {
+      const rr = robot.workspace_r_min + (robot.workspace_r_max - robot.workspace_r_min) * r / (g - 1);
+      const b = f.bearing - half + 2 * half * a / (g - 1);
+      out.push([f.apex[0] + rr * Math.cos(b), f.apex[1] + rr * Math.sin(b)]);
+    }
+  }
+  return out;
+}
+
+// The largest COG margin over every choice of one grid point per leg (stops as soon as one
+// reaches `enough`: then only "possible" matters, not the figure).
+function bestMargin(grids, enough) {
+  const m = grids.length;
+  const pick = new Array(m).fill(0);
+  const pts = new Array(m);
+  let best = -Infinity;
+  for (;;) {
+    for (let k = 0; k < m; k++) pts[k] = grids[k][pick[k]];
+    best = Math.max(best, hullMargin(pts, [0, 0]));
+    if (best >= enough) return best;
+    let k = m - 1;
+    for (; k >= 0; k--) {
+      if (++pick[k] < grids[k].length) break;
+      pick[k] = 0;
+    }
+    if (k < 0) return best;
+  }
+}
+
+// Whether the robot can walk at all with these legs broken (docs/model.md §7.4, the
+// planner's check_stance in planner/gait/stance.cpp, reproduced on the same grid): every
+// working leg must swing again, so for each the other working legs must be able to hold
+// the COG at least bm_min inside their polygon with their feet somewhere in their
+// workspaces. Returns null when they can, else {leg, holders, margin, grid} (legs 1-6:
+// the first working leg that can never swing, the legs that would have to hold the body
+// meanwhile, the best margin they reach, m, negative when the COG stays outside), or
+// {working} when fewer than four legs work (one swinging leaves fewer than three).
+const walkCache = new Map();
+export function walkProblem(robot, broken, bmMin) {
+  const working = [];
+  for (let i = 0; i < LEGS; i++) if (!broken.has(i + 1)) working.push(i);
+  if (working.length < 4) return { working: working.map((i) => i + 1) };
+  const key = JSON.stringify([robot.body_radius, robot.coxa, robot.hip_bearing_deg, robot.workspace_r_min,
+    robot.workspace_r_max, robot.workspace_half_angle_deg, working, bmMin]);
+  if (walkCache.has(key)) return walkCache.get(key);
+  const g = working.length >= 6 ? 3 : working.length === 5 ? 5 : 7;
+  const grids = new Map(working.map((i) => [i, sectorGrid(robot, i, g)]));
+  let out = null;
+  for (const leg of working) {
+    const holders = working.filter((i) => i !== leg);
+    const m = bestMargin(holders.map((i) => grids.get(i)), bmMin);
+    if (m < bmMin) {
+      out = { leg: leg + 1, holders: holders.map((i) => i + 1), margin: m, grid: g };
+      break;
+    }
+  }
+  walkCache.set(key, out);
+  return out;
 }
 
 // Quintic blend with zero velocity and acceleration at both ends (docs/model.md §11).

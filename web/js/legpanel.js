@@ -3,7 +3,48 @@
 // and the map's hover (coordinates, the leg under the cursor).
 import { $, $$ } from './ui.js';
 import { distToSegment } from './mapmodel.js';
-import { legFrame, standProblem, LEGS } from './geom.js';
+import { legFrame, standProblem, walkProblem, LEGS } from './geom.js';
+
+const names = (legs, sep) => legs.map((l) => 'L' + l).join(sep);
+const sorted = (set) => [...set].sort((a, b) => a - b);
+
+// Whether legs (1-6) are neighbours in a row around the body (L6 and L1 are neighbours).
+function inARow(legs) {
+  const s = new Set(legs);
+  return legs.some((l) => legs.every((_, k) => s.has(((l - 1 + k) % LEGS) + 1)));
+}
+
+// Where the COG lies in the polygon of `legs`, in words: never a negative "margin".
+function where(m, verb) {
+  const x = Math.abs(m).toFixed(3);
+  if (x === '0.000') return `${verb} the COG on the edge of their polygon`;
+  return m < 0 ? `${verb} the COG outside their polygon by ${x} m` : `${verb} the COG only ${x} m inside their polygon`;
+}
+
+// Why a set of broken legs cannot walk (docs/model.md §7.4), or null when it can: {set, why},
+// set like "L1+L3", why a clause like "when L2 swings, L4 L5 L6 must hold the body, ...".
+export function walkVerdict(robot, broken, bmMin) {
+  const p = walkProblem(robot, broken, bmMin);
+  if (!p) return null;
+  const set = names(sorted(broken), '+');
+  if (p.working) {
+    return { set, why: `only ${p.working.length} legs work (${names(p.working, ' ')}), and while one of them swings fewer than three are left to hold the body` };
+  }
+  const who = `when L${p.leg} swings, ${names(p.holders, ' ')} must hold the body`;
+  const need = `bm_min ${bmMin} m inside`;
+  if (p.holders.length === 3 && inARow(p.holders) && p.margin < 0) {
+    return { set, why: `${who}, and three neighbouring legs, wherever their feet stand, leave the COG outside their polygon by at least ${Math.abs(p.margin).toFixed(3)} m (it must be ${need}; docs/model.md §7.4)` };
+  }
+  return { set, why: `${who}, and wherever their feet stand in their workspaces (searched on a ${p.grid}x${p.grid} grid over each) they ${where(p.margin, 'leave')} at best, where it must be ${need} (docs/model.md §7.4)` };
+}
+
+// The sentence for a set that cannot stand at the start with its legs up (docs/model.md
+// §6.6, `fault_standing` 0), or null.
+export function standVerdict(robot, broken, bmMin) {
+  const p = standProblem(robot, broken, bmMin);
+  if (!p) return null;
+  return `${names(sorted(broken), '+')} cannot stand: with the broken legs up from the start, ${names(p.usable, ' ')} at their nominal footholds ${where(p.margin, 'leave')}, where it must be bm_min ${bmMin} m inside (docs/model.md §6.6). The plan will end at step 0 as stuck.`;
+}
 
 export function installLegPanel(ctx) {
   const { app, view } = ctx;
@@ -38,11 +79,24 @@ export function installLegPanel(ctx) {
       b.setAttribute('aria-pressed', app.broken.has(n) ? 'true' : 'false');
       b.disabled = ctx.run.active;
     }
-    const problem = standProblem(ctx.currentRobot(), app.broken, ctx.methods.value('bm_min') ?? 0.05);
+    const robot = ctx.currentRobot();
+    const bmMin = ctx.methods.value('bm_min') ?? 0.05;
     const usable = LEGS - app.broken.size;
-    if (usable < 3) message(`Impossible: ${problem}. The server will refuse this run.`, 'error');
-    else if (problem) message(problem, 'info');
-    else message(app.broken.size ? `Broken: ${[...app.broken].sort().map((l) => 'L' + l).join(', ')} (holds the body still while it stands, never lands again once lifted).` : '', 'info');
+    const list = names(sorted(app.broken), ', ');
+    if (usable === 0) message('Impossible: all six legs are broken. The server will refuse this run.', 'error');
+    else if (usable < 3) message(`Impossible: only ${usable} usable leg${usable === 1 ? '' : 's'}: at least three must support the body. The server will refuse this run.`, 'error');
+    else {
+      // legs broken at the start stand on the ground (`fault_standing` 1, the extended
+      // model) or are up from the first instant (0, the paper): only then can the robot
+      // fail to stand at all
+      const up = (ctx.methods.value('fault_standing') ?? 1) === 0;
+      const stand = up ? standVerdict(robot, app.broken, bmMin) : null;
+      const walk = stand ? null : walkVerdict(robot, app.broken, bmMin);
+      if (stand) message(stand, 'error');
+      else if (walk) message(`${walk.set} cannot walk: ${walk.why}. The robot stops where that leg first has to swing.`, 'error');
+      else if (app.broken.size) message(`Broken: ${list} (${up ? 'up from the start, never lands' : 'holds the body still while it stands, never lands again once lifted'}).`, 'info');
+      else message('', 'info');
+    }
     view.invalidate();
   }
 

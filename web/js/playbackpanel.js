@@ -2,6 +2,7 @@
 // the gait chart's cursor, hover text and clicks.
 import { $, fmt, setDisabled } from './ui.js';
 import { poseAt } from './playback.js';
+import { walkVerdict } from './legpanel.js';
 
 export function installPlaybackPanel(ctx) {
   const { app, view, player, gait } = ctx;
@@ -32,6 +33,33 @@ export function installPlaybackPanel(ctx) {
     setLegMenu(legs);
     setDisabled($('#replan'), !ended || n === 0 || legs.length === 0);
     setDisabled($('#replan-leg'), !ended || n === 0 || legs.length === 0);
+    setWarning(ended && n > 0 && legs.length ? Math.round(player.t) : -1);
+  }
+
+  // The warning beside the menu, before the user presses replan: the leg chosen, with the
+  // legs already broken at step k, makes a set that cannot walk (docs/model.md §7.4).
+  // Recomputed only when the run, the step, the set or bm_min changes (update runs on
+  // every frame).
+  function setWarning(k) {
+    const el = $('#replan-warning');
+    const leg = Number($('#replan-leg').value);
+    const bmMin = ctx.methods.value('bm_min') ?? 0.05;
+    const broken = k >= 0 && leg >= 1 && leg <= 6 ? brokenAt(ctx.run.plan, k) : null;
+    const key = broken ? `${ctx.run.run.id}|${k}|${[...broken].sort().join(',')}|${leg}|${bmMin}` : '';
+    if (el.dataset.key === key) return;
+    el.dataset.key = key;
+    const v = broken ? walkVerdict(ctx.currentRobot(), new Set([...broken, leg]), bmMin) : null;
+    el.textContent = v ? `Breaking L${leg} at step ${k} leaves ${v.set} broken, which cannot walk: ${v.why}. The robot stops where that leg first has to swing.` : '';
+    el.hidden = !v;
+    $('#replan-leg').classList.toggle('warn', !!v);
+  }
+
+  // The legs broken in state k of a plan: at the start, or by a fault at a step <= k (a leg
+  // broken then is broken in state k, docs/model.md §7.3).
+  function brokenAt(plan, k) {
+    const broken = new Set(plan.broken_legs || []);
+    for (const f of plan.faults || []) if (f.step <= k) broken.add(f.leg);
+    return broken;
   }
 
   // The legs the replan menu offers at step k: those still working there (a leg broken at
@@ -39,8 +67,7 @@ export function installPlaybackPanel(ctx) {
   // the server refuses to break it again). None when breaking one more would leave fewer
   // than three usable legs (the server refuses that too): the menu then says so.
   function breakableLegs(plan, k) {
-    const broken = new Set(plan.broken_legs || []);
-    for (const f of plan.faults || []) if (f.step <= k) broken.add(f.leg);
+    const broken = brokenAt(plan, k);
     const working = [1, 2, 3, 4, 5, 6].filter((l) => !broken.has(l));
     return working.length > 3 ? working : [];
   }
@@ -97,6 +124,7 @@ export function installPlaybackPanel(ctx) {
     $('#playback').addEventListener('input', (e) => { app.followLive = false; player.pause(); player.seek(Number(e.target.value)); });
     $('#playback').addEventListener('change', () => ctx.url.save());
     $('#replan').addEventListener('click', replan);
+    $('#replan-leg').addEventListener('change', update);
     $('#speed').addEventListener('change', (e) => { player.speed = Number(e.target.value); });
   }
 
