@@ -15,6 +15,7 @@ add_library(hexplan_planner STATIC
   gait/policies.cpp
   gait/periodic_gait.cpp
   gait/stance.cpp
+  gait/swing_reach.cpp
   plan/planner.cpp
   plan/validate.cpp
   plan/fault_proof.cpp

@@ -14,6 +14,7 @@ add_executable(planner_tests
   planner/policy_test.cpp
   planner/reference_feasibility.cpp
   planner/gait_chart_test.cpp
+  planner/swing_reach_test.cpp
   planner/listing_test.cpp
 )
 target_link_libraries(planner_tests PRIVATE hexplan_io GTest::gtest_main hexplan_warnings)

@@ -80,6 +80,11 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
   const Vec2 back = -model.motion_direction(x.body);
   std::array<double, kLegs> km{};
   for (int i = 0; i < kLegs; ++i) km[i] = model.kinematic_margin(x, i);
+  // §7.5 (five working feet on the ground): the foot is put down only where every working
+  // leg can then be lifted; where some cannot be now, that move is offered whatever it
+  // scores against j's foothold now.
+  const bool restore = model.swing_reach_applies(x) && leg_count(static_cast<LegMask>(ground & ~x.broken)) >= 5;
+  const bool stuck_now = restore && !model.every_leg_liftable(x);
   for (const SupportOption& o : options) {
     const LegMask swing = static_cast<LegMask>(ground & ~o.support);
     if (leg_count(swing) != 1 || (swing & x.broken)) continue;
@@ -102,8 +107,12 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
     const AnnularSector ws = model.workspace(j, x.body);
     ids.clear();
     terrain.query(ws, ids);
-    FootholdId best_id = kNoFoothold;
-    double best = now + p.progress_eps;
+    // The best foothold whose score beats j's foothold now by progress_eps; and with §7.5 the
+    // best of those after which every working leg can be lifted, which is taken when it
+    // exists and beats j's foothold now by progress_eps, or whatever it scores when some
+    // working leg cannot be lifted now.
+    FootholdId best_id = kNoFoothold, best_restoring = kNoFoothold;
+    double best = now + p.progress_eps, best_restoring_score = -std::numeric_limits<double>::infinity();
     for (FootholdId id : ids) {
       bool occupied = false;
       for (int i = 0; i < kLegs; ++i) occupied = occupied || (has_leg(ground, i) && x.foot[i] == id);
@@ -114,7 +123,15 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
         best = sc;
         best_id = id;
       }
+      if (restore && sc > best_restoring_score && model.every_leg_liftable(x, j, id)) {
+        best_restoring_score = sc;
+        best_restoring = id;
+      }
     }
+    if (best_restoring != kNoFoothold && (stuck_now || best_restoring_score >= now + p.progress_eps))
+      best_id = best_restoring;
+    else if (restore && !stuck_now)
+      best_id = kNoFoothold;  // every working leg can be lifted now: keep it so
     if (best_id == kNoFoothold) continue;
     HexState y = x;
     y.foot[j] = best_id;
@@ -123,6 +140,7 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
     y.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
     y.broken = model.faults().at(y.index);
     y.replaced = true;
+    y.can_swing = -1;
     n = 0;
     for (int i = 0; i < kLegs; ++i)
       if (has_leg(ground, i)) pts[n++] = terrain.foothold(y.foot[i]);
@@ -204,6 +222,16 @@ void TransitionModel::list_successors(const HexState& x, std::vector<HexState>& 
     std::vector<FootholdId> ids;
     next_lift_placements(*this, x, options, out, ids);
   }
+  // Every working leg can swing again (§7.5): from a state that can, no action enters one
+  // that cannot. The check needs the feet, so every listed action is landed first.
+  if (swing_reach_applies(x) && can_swing(x)) {
+    std::size_t n = 0;
+    for (HexState& y : out) {
+      land_listed(x, y);
+      if (can_swing(y)) out[n++] = y;
+    }
+    out.resize(n);
+  }
 }
 
 bool TransitionModel::is_better_placement(const HexState& x, const HexState& y, LegMask s) const {
@@ -218,9 +246,11 @@ bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
   auto& options = scratch_options_;
   feasible_supports(x, options);
   auto& landed = scratch_states_;
+  const bool x_can = swing_reach_applies(x) && can_swing(x);
   auto try_option = [&](const SupportOption& opt) {
     landed.clear();
-    if (!land(x, opt, opt.max_step, 1, landed) || is_null(x, landed[0])) return false;
+    if (!land(x, opt, opt.max_step, 1, landed) || is_null(x, landed[0]) || !keeps_swing_reach(x, x_can, landed[0]))
+      return false;
     next = landed[0];
     return true;
   };
@@ -311,6 +341,17 @@ bool TransitionModel::free_gait_step(const HexState& x, HexState& next) const {
       }
     }
     if (level.empty()) break;
+    if (depth == 0) {
+      // An action that reaches the goal ends the run (§8.1): take the best of them (by J),
+      // whatever the look-ahead would say of the states beyond it.
+      int goal = -1;
+      for (int k = 0; k < static_cast<int>(level.size()); ++k)
+        if (at_goal(level[k].state) && (goal < 0 || level[k].score > level[goal].score + 1e-12)) goal = k;
+      if (goal >= 0) {
+        next = first[level[goal].root];
+        return true;
+      }
+    }
     std::stable_sort(level.begin(), level.end(), better);
     if (level.size() > static_cast<std::size_t>(kBeam)) level.resize(kBeam);
     if (level[0].alive || keep.empty()) keep.assign(1, level[0]);
@@ -353,6 +394,8 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
   std::array<SupportOption, kSupportStateCount> option;
   std::array<double, 3> steps;
   auto& landed = scratch_states_;
+  int x_can = -1;  // every_leg_can_swing(x) when the §7.5 constraint applies, computed on first need
+  const bool reach = swing_reach_applies(x);
   while (left > 0) {
     const std::uint32_t pick = rng.below(left);
     const std::uint32_t slot = slot_at(pick);
@@ -362,6 +405,10 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
     if (known[k] > 0 && j < static_cast<std::uint32_t>(step_options(option[k].max_step, steps))) {
       landed.clear();
       taken = land(x, option[k], steps[j], per, landed) && combo < landed.size() && !is_null(x, landed[combo]);
+      if (taken && reach) {
+        if (x_can < 0) x_can = can_swing(x) ? 1 : 0;
+        taken = keeps_swing_reach(x, x_can == 1, landed[combo]);
+      }
     }
     if (taken) {
       next = landed[combo];

@@ -67,6 +67,9 @@ struct HexState {
   // A listed successor whose feet are not chosen yet (TransitionModel::list_successors):
   // only body, step and support are set until TransitionModel::land_listed completes it.
   bool unlanded = false;
+  // TransitionModel::every_leg_can_swing(*this) once known (1 or 0; -1: not yet), set by the
+  // policies that check it so that the state they lead to is not checked twice.
+  std::int8_t can_swing = -1;
   std::uint16_t index = 0;    // transitions from the start (saturates at 65535)
 
   LegMask contact() const {
@@ -197,6 +200,33 @@ public:
   // statically stable stance (§7.4, check_stance): the walk cannot go on unless a held-up
   // leg lands again. Always false without sway (the paper preset) or with no leg broken.
   bool crippled(const HexState& x) const;
+
+  // Every working leg can swing again (docs/model.md §7.5, the extended model while a leg is
+  // broken): whether each working leg on the ground at z can be lifted now (the other
+  // ground feet hold the COG at SM >= BM_min, every_leg_liftable), or, when z was not
+  // reached by a re-placement, after one re-placement of one working leg with the body
+  // still (some free foothold of its workspace makes every working leg liftable). True
+  // with fewer than five working feet on the ground, where no stance lets each lift (§7.5).
+  bool every_leg_can_swing(const HexState& z) const;
+  // Whether every working leg on the ground at z can be lifted now: the other ground feet
+  // hold the COG at SM >= BM_min. With j >= 0, as if leg j stood on foothold `at` instead.
+  bool every_leg_liftable(const HexState& z, int j = -1, FootholdId at = kNoFoothold) const;
+  // Whether the §7.5 constraint is on at x: body sway and re-placements on, and a leg broken.
+  bool swing_reach_applies(const HexState& x) const;
+  // Whether a transition x -> y keeps §7.5: y can swing every leg, or x could not (a fault
+  // that just struck may leave a state that cannot; the walk then goes on unconstrained
+  // until it reaches one that can). x_can is every_leg_can_swing(x).
+  // Sets y.can_swing when it computes it.
+  bool keeps_swing_reach(const HexState& x, bool x_can, HexState& y) const {
+    if (!x_can || !swing_reach_applies(x)) return true;
+    return can_swing(y);
+  }
+  // every_leg_can_swing(z), from z.can_swing when known (and recorded there).
+  bool can_swing(HexState& z) const {
+    if (z.can_swing < 0) z.can_swing = every_leg_can_swing(z) ? 1 : 0;
+    return z.can_swing == 1;
+  }
+  bool can_swing(const HexState& z) const { return z.can_swing >= 0 ? z.can_swing == 1 : every_leg_can_swing(z); }
 
   // The foothold score of docs/model.md §6.3 for the legs `swing` at state x: ω_L · their
   // mean KM along MD (0 for a leg that is up) + ω_M · SM(x).
@@ -342,6 +372,21 @@ private:
   // land() reads, never what it returns (see footholds.cpp).
   mutable std::array<double, kLegs> window_km_{};
   mutable std::vector<FootholdId> scratch_ids_;
+  mutable std::vector<FootholdId> scratch_reach_ids_;  // every_leg_can_swing's
+  mutable int last_unliftable_ = 0;  // every_leg_liftable's first leg to test (an order only)
+  mutable int last_replaced_helper_ = 0;  // every_leg_can_swing's first leg to re-place (an order only)
+  // every_leg_can_swing's memo, direct-mapped: a search meets the same stance again and
+  // again (rollouts pass through the states of earlier ones). The key is all the answer
+  // depends on: the feet, the body, the broken legs and whether a re-placement reached it.
+  struct SwingReachMemo {
+    std::array<FootholdId, kLegs> foot;
+    std::uint64_t body_x = 0, body_y = 0;
+    LegMask broken = 0;
+    std::uint8_t flags = 0;  // 1: used, 2: replaced, 4: the answer
+  };
+  static constexpr int kSwingReachMemoBits = 12;
+  mutable std::vector<SwingReachMemo> swing_reach_memo_;
+  bool every_leg_can_swing_uncached(const HexState& z) const;
   // land_at's memo of landings, direct-mapped, up to 2^landing_memo_bits_ entries. A
   // search lands the same transition again and again: a rollout's first step becomes a
   // tree node, and rollouts pass through the states of earlier ones. A hit gives the same

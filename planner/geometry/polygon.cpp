@@ -113,6 +113,28 @@ double hull_margin(const Vec2* pts, int n, const Vec2& p) {
   return n < 2 ? -std::numeric_limits<double>::infinity() : sm;
 }
 
+bool hull_margin_at_least(const Vec2* pts, int n, const Vec2& p, double need) {
+  constexpr double kOnLine = 1e-9;  // as hull_margin
+  if (n < 3) return false;
+  bool distinct = false;  // coincident points bound no region
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      if (a == b) continue;
+      const Vec2 e = pts[b] - pts[a];
+      const double len2 = e.squaredNorm();
+      if (len2 == 0) continue;
+      distinct = true;
+      const double d = cross(e, p - pts[a]);  // |e| times p's signed distance to the line
+      if (d >= 0 && d * d >= need * need * len2) continue;  // at least `need` inside this line
+      const double inv_len = 1.0 / std::sqrt(len2);
+      bool edge = true;
+      for (int c = 0; c < n && edge; ++c)
+        edge = c == a || c == b || cross(e, pts[c] - pts[a]) * inv_len >= -kOnLine;
+      if (edge && d * inv_len < need) return false;
+    }
+  return distinct;
+}
+
 double advance_amount(const ConvexPolygon& poly, const Vec2& p, const Vec2& dir, double margin) {
   if (poly.degenerate()) return 0.0;
   const int n = poly.size();

@@ -53,6 +53,11 @@ double stability_margin(const ConvexPolygon& poly, const Vec2& p);
 // no point strictly to their right). Equals stability_margin(convex_hull(...), p) whenever
 // the hull bounds a region; <= 0 for collinear points.
 double hull_margin(const Vec2* pts, int n, const Vec2& p);
+// Whether hull_margin(pts, n, p) >= need (n >= 3, need > 0), deciding most point pairs
+// without a square root: a pair whose line lies at least `need` from p, on the inner side,
+// cannot be the violating edge whether or not it is a hull edge, so only the pairs with p
+// nearer (or outside) are tested for being one.
+bool hull_margin_at_least(const Vec2* pts, int n, const Vec2& p, double need);
 
 // star_hull_margin (below) that may stop early: after each hull edge, when give_up(the
 // least distance so far) holds, it returns that distance, which is then at least the

@@ -8,8 +8,9 @@ namespace hexplan::test {
 
 // L5 broken at the start. Under the paper preset it is up from the start; under the
 // extended one (the default) it was broken while standing on all six and still stands at the
-// root (docs/model.md §7.3). Either way the first transition lifts it: on flat ground every
-// leg has footholds and lifting L5 alone leaves five legs around the COG.
+// root (docs/model.md §7.3). A child of the root then either lifts it (the body moves on
+// the other five) or holds it as a support leg with the body still (a re-placement): never
+// a body move with the broken leg on the ground. Once up it stays up.
 class HttpNodeState : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(HttpNodeState, RootAndFirstChildOfASteppedSlidingMcts) {
@@ -55,11 +56,19 @@ TEST_P(HttpNodeState, RootAndFirstChildOfASteppedSlidingMcts) {
   EXPECT_EQ(r.json_body["visits"], 1);
   EXPECT_TRUE(r.json_body["support_state"].is_string());
   EXPECT_EQ(r.json_body["support_state"].get<std::string>().size(), 6u);
-  // its support state never puts the broken leg on the ground
-  EXPECT_EQ(r.json_body["support_state"].get<std::string>()[4], '0');
-  EXPECT_EQ(r.json_body["contact"][4], false);
   EXPECT_EQ(r.json_body["broken"][4], true);
-  EXPECT_EQ(r.json_body["fault_reason"][4], "broken");
+  const bool holds = r.json_body["support_state"].get<std::string>()[4] == '1';
+  if (paper || !holds) {
+    // lifted (or up from the start): the broken leg is not on the ground and says why
+    EXPECT_EQ(r.json_body["support_state"].get<std::string>()[4], '0');
+    EXPECT_EQ(r.json_body["contact"][4], false);
+    EXPECT_EQ(r.json_body["fault_reason"][4], "broken");
+  } else {
+    // held as a support leg: it still stands and the body has not moved from the root's
+    EXPECT_EQ(r.json_body["contact"][4], true);
+    EXPECT_DOUBLE_EQ(r.json_body["body"][0].get<double>(), 0.0);
+    EXPECT_DOUBLE_EQ(r.json_body["body"][1].get<double>(), 0.0);
+  }
   del(server.port(), "/api/runs/" + id);
 }
 

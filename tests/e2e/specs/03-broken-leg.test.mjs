@@ -1,6 +1,7 @@
 // Break a leg and run sliding-mcts to the end: the gait chart shows that leg red or black,
-// never yellow (checked in the test hook's cells and in the chart's pixels). An impossible
-// leg set shows the server's 422 message.
+// and yellow (broken_support) only in a transition that keeps the body still, before it is
+// lifted for good (docs/model.md §7.3; checked in the test hook's cells, the chart's pixels
+// and the server's plan). An impossible leg set shows the server's 422 message.
 import { test, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { openApp, closeBrowser, state, waitState, api } from '../lib/harness.mjs';
@@ -22,11 +23,20 @@ test('a broken leg is never a support leg in the gait chart', async () => {
     assert.equal(s.gaitColumns, s.committedSteps);
     const row = s.gait[1];
     assert.equal(row.length, s.committedSteps);
-    assert.ok(row.every((c) => c === 'broken' || c === 'swing'), `L2 cells: ${[...new Set(row)].join(',')}`);
+    assert.ok(row.every((c) => c === 'broken' || c === 'swing' || c === 'broken_support'), `L2 cells: ${[...new Set(row)].join(',')}`);
     assert.ok(!row.includes('support'));
+    // once lifted (its first non-support column) it never carries load again
+    const lifted = row.findIndex((c) => c !== 'broken_support');
+    assert.ok(lifted >= 0, 'L2 is lifted');
+    assert.ok(row.slice(lifted).every((c) => c !== 'broken_support'), `L2 cells: ${row.join(',')}`);
+    const run = await api('GET', `/api/runs/${s.run.id}`);
+    assert.equal(run.status, 200);
+    const states = run.body.plan.states;
+    // while it stood, the body stayed (a transition k with L2 as support has step 0)
+    row.forEach((c, k) => { if (c === 'broken_support') assert.equal(states[k + 1].step, 0, `transition ${k + 1}`); });
     // the other legs do support
     assert.ok(s.gait[0].includes('support'));
-    // the chart's pixels: no L2 cell is yellow, every cell is red or black
+    // the chart's pixels: yellow only where it stands (broken_support), red or black elsewhere
     const colours = await page.evaluate((n) => {
       const c = document.querySelector('[data-testid=gait-chart]');
       const g = c.getContext('2d');
@@ -42,16 +52,17 @@ test('a broken leg is never a support leg in the gait chart', async () => {
     const yellow = ([r, g, b]) => r > 200 && g > 160 && b < 80;
     const red = ([r, g, b]) => r > 180 && g < 90 && b < 90;
     const black = ([r, g, b]) => r < 60 && g < 60 && b < 60;
-    assert.ok(colours.every((c) => !yellow(c)), 'no yellow L2 cell');
-    assert.ok(colours.every((c) => red(c) || black(c)), `L2 cells are red or black: ${JSON.stringify(colours.slice(0, 5))}`);
+    colours.forEach((c, k) => {
+      if (row[k] === 'broken_support') assert.ok(yellow(c), `L2 cell ${k + 1} (broken_support) is yellow: ${JSON.stringify(c)}`);
+      else assert.ok(red(c) || black(c), `L2 cell ${k + 1} is red or black: ${JSON.stringify(c)}`);
+    });
     // and the metrics say how it went
     const metrics = await page.getByTestId('metrics').textContent();
     assert.match(metrics, /advance [0-9.]+ m in [0-9]+ steps/);
-    // the server's plan agrees: L2 never on the ground after the start (the extended model
-    // breaks it while the robot stands, docs/model.md §7.3; the first transition lifts it)
-    const run = await api('GET', `/api/runs/${s.run.id}`);
-    assert.equal(run.status, 200);
-    assert.ok(run.body.plan.states.slice(1).every((st) => st.contact[1] === false));
+    // the server's plan agrees: L2 stands only in the states before the transition that
+    // lifts it, and never lands again
+    assert.ok(states.slice(lifted + 1).every((st) => st.contact[1] === false));
+    assert.ok(states.slice(0, lifted + 1).every((st) => st.contact[1] === true));
     assert.deepEqual(errors, []);
   } finally {
     await app.close();

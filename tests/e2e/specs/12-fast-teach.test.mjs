@@ -1,5 +1,7 @@
-// Fast-MCTS's teaching table, iteration by iteration (Step 1 on flat with L3 broken, where
-// the search needs dozens of iterations): the test recomputes each decision from the
+// Fast-MCTS's teaching table, iteration by iteration (Step 1 on flat with the opposite pair
+// L3+L6 broken, where the search needs 18 iterations: `hexplan plan --map flat --method
+// fast-mcts-random --broken 3,6 --seed 1`; with L3 alone it reaches the goal in one since
+// docs/model.md §7.5): the test recomputes each decision from the
 // numbers the table shows and checks them against what the server serves.
 // The rule (docs/model.md §8.6): the node expanded gets all its new children, each rolled
 // out; the farthest (the first of equals) becomes the master branch when its reach beats
@@ -38,7 +40,7 @@ async function servedTree(id) {
 const ancestors = (tree, n) => { const out = []; for (let a = n; a !== null && a !== undefined; a = tree.parent.get(a)) out.push(a); return out; };
 
 test('Fast-MCTS: each iteration\'s farthest child and master-branch decision, recomputed', async () => {
-  const app = await openApp('map=flat&method=fast-mcts-random&seed=1&broken=3');
+  const app = await openApp('map=flat&method=fast-mcts-random&seed=1&broken=3,6');
   try {
     const { page, errors } = app;
     let B = 0;  // the start's advance

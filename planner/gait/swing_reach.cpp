@@ -1,0 +1,117 @@
+// Every working leg can swing again (docs/model.md §7.5): the reachability constraint over
+// stances that keeps a robot with a broken leg out of states from which some working leg
+// could only be lifted by moves the model does not have.
+#include "gait/transition.h"
+
+#include <array>
+#include <cstring>
+
+namespace hexplan {
+
+bool TransitionModel::swing_reach_applies(const HexState& x) const {
+  return x.broken && headings_.size() >= 2 && params_.replacement;
+}
+
+bool TransitionModel::every_leg_liftable(const HexState& z, int j, FootholdId at) const {
+  const LegMask ground = z.contact();
+  const LegMask working = static_cast<LegMask>(ground & ~z.broken);
+  const double need = params_.bm_min - kMarginTolerance;
+  std::array<Vec2, kLegs> pts;
+  // Legs in turn from the one that failed last: most calls fail, and fail on the same leg
+  // (the order changes only how soon the answer is known).
+  for (int k = 0; k < kLegs; ++k) {
+    const int r = (last_unliftable_ + k) % kLegs;
+    if (!has_leg(working, r)) continue;
+    // The COG's margin in the polygon of the ground feet without r (j standing at `at`).
+    int n = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (i != r && has_leg(ground, i)) pts[n++] = terrain_.foothold(i == j ? at : z.foot[i]);
+    if (!hull_margin_at_least(pts.data(), n, z.body, need)) {
+      last_unliftable_ = r;
+      return false;
+    }
+  }
+  return true;
+}
+
+bool TransitionModel::every_leg_can_swing(const HexState& z) const {
+  if (swing_reach_memo_.empty()) swing_reach_memo_.resize(std::size_t{1} << kSwingReachMemoBits);
+  std::uint64_t bx, by;
+  std::memcpy(&bx, &z.body.x(), 8);
+  std::memcpy(&by, &z.body.y(), 8);
+  constexpr std::uint64_t kMix = 0x9E3779B97F4A7C15ull;
+  std::uint64_t h = (std::uint64_t{z.broken} << 1 | (z.replaced ? 1u : 0u)) * kMix;
+  for (int i = 0; i < kLegs; ++i) h = (h ^ static_cast<std::uint32_t>(z.foot[i])) * kMix;
+  h = (h ^ bx) * kMix;
+  h = (h ^ by) * kMix;
+  SwingReachMemo& m = swing_reach_memo_[h >> (64 - kSwingReachMemoBits)];
+  const std::uint8_t replaced = z.replaced ? 2 : 0;
+  if ((m.flags & 1) && (m.flags & 2) == replaced && m.broken == z.broken && m.body_x == bx && m.body_y == by &&
+      m.foot == z.foot)
+    return (m.flags & 4) != 0;
+  const bool can = every_leg_can_swing_uncached(z);
+  m.foot = z.foot;
+  m.body_x = bx;
+  m.body_y = by;
+  m.broken = z.broken;
+  m.flags = static_cast<std::uint8_t>(1 | replaced | (can ? 4 : 0));
+  return can;
+}
+
+bool TransitionModel::every_leg_can_swing_uncached(const HexState& z) const {
+  // With four working feet on the ground no stance lets each of them lift (the four
+  // triangles of three of them meet only on the diagonals): such a walk alternates a sway
+  // and a lift, which this test does not model, so it asks nothing of it (§7.5).
+  const LegMask ground = z.contact();
+  const LegMask working = static_cast<LegMask>(ground & ~z.broken);
+  if (leg_count(working) < 5) return true;
+  if (every_leg_liftable(z)) return true;
+  // Re-placements are offered only from a state not reached by one (§7.2).
+  if (z.replaced) return false;
+  const int r0 = last_unliftable_;  // a working leg that cannot be lifted now
+  const double need = params_.bm_min - kMarginTolerance;
+  // Legs in turn from the one whose re-placement answered last (an order only).
+  for (int t = 0; t < kLegs; ++t) {
+    const int j = (last_replaced_helper_ + t) % kLegs;
+    if (j == r0 || !has_leg(working, j) || leg_count(ground) < 4 ||
+        support_margin(z, static_cast<LegMask>(ground & ~leg_bit(j)), z.body) < need)
+      continue;  // j cannot be lifted with the body still
+    // A foothold f of j can let r0 lift only from beyond every edge of the hull of the other
+    // feet (without r0 and j) that lies nearer the COG than BM_min: with f on or inside
+    // such an edge's line, that edge stays an edge of the polygon with f. A half-plane test
+    // per such edge spares the full test for most footholds.
+    std::array<Vec2, kLegs> rest;
+    int n = 0;
+    for (int i = 0; i < kLegs; ++i)
+      if (i != r0 && i != j && has_leg(ground, i)) rest[n++] = terrain_.foothold(z.foot[i]);
+    const ConvexPolygon hull = convex_hull(rest.data(), n);
+    std::array<Vec2, 2 * kLegs> near_a, near_e;  // the near edges: a point and the direction
+    int n_near = 0;
+    const bool filter = !hull.degenerate();
+    for (int k = 0; filter && k < hull.size(); ++k) {
+      const Vec2& a = hull[k];
+      const Vec2 e = hull[(k + 1) % hull.size()] - a;
+      if (cross(e, z.body - a) < need * e.norm()) {
+        near_a[n_near] = a;
+        near_e[n_near++] = e;
+      }
+    }
+    scratch_reach_ids_.clear();
+    terrain_.query(workspace(j, z.body), scratch_reach_ids_);
+    for (FootholdId id : scratch_reach_ids_) {
+      const Vec2& f = terrain_.foothold(id);
+      bool beyond = true;
+      for (int k = 0; k < n_near && beyond; ++k) beyond = cross(near_e[k], f - near_a[k]) < 0;
+      if (!beyond) continue;
+      bool occupied = false;
+      for (int i = 0; i < kLegs; ++i) occupied = occupied || (has_leg(ground, i) && z.foot[i] == id);
+      if (!occupied && every_leg_liftable(z, j, id)) {
+        last_replaced_helper_ = j;
+        return true;
+      }
+    }
+  }
+  return false;
+}
+
+}  // namespace hexplan
