@@ -15,8 +15,6 @@
 
 namespace hexplan::cli {
 
-namespace {
-
 std::filesystem::path default_maps_dir() {
   if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) return std::filesystem::path(xdg) / "hexplan" / "maps";
   if (const char* home = std::getenv("HOME"); home && *home)
@@ -24,7 +22,11 @@ std::filesystem::path default_maps_dir() {
   return std::filesystem::current_path() / "hexplan-maps";
 }
 
-}  // namespace
+std::string serve_details() {
+  return "  --maps-dir: the folder of the user's saved maps (and their runs, in .runs/). Default: $XDG_DATA_HOME/hexplan/maps,\n"
+         "  else $HOME/.local/share/hexplan/maps, else ./hexplan-maps; here: " +
+         default_maps_dir().string() + "\n";
+}
 
 int serve_command(const Argv& argv) {
   const Args args(argv, {"host", "port", "maps-dir"});

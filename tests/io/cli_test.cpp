@@ -382,3 +382,21 @@ TEST(Cli, RenderOfAPlanWhoseMapIsPastTheShapeLimitIsBadInput) {
   EXPECT_NE(r.out.find("50000000 shape tests"), std::string::npos) << r.out;
   std::filesystem::remove(plan_path);
 }
+
+// `serve --help` names the default maps folder, resolved as serve resolves it:
+// $XDG_DATA_HOME/hexplan/maps when set, else $HOME/.local/share/hexplan/maps.
+TEST(Cli, ServeHelpNamesTheDefaultMapsFolder) {
+  for (const bool xdg : {false, true}) {
+    const std::string env = xdg ? "env HOME=/tmp/hexplan-home XDG_DATA_HOME=/tmp/hexplan-xdg "
+                                : "env -u XDG_DATA_HOME HOME=/tmp/hexplan-home ";
+    std::string out;
+    FILE* p = popen((env + HEXPLAN_BINARY + " serve --help 2>&1").c_str(), "r");
+    ASSERT_NE(p, nullptr);
+    std::array<char, 4096> buf;
+    std::size_t n;
+    while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+    EXPECT_EQ(WEXITSTATUS(pclose(p)), 0);
+    const std::string expected = xdg ? "here: /tmp/hexplan-xdg/hexplan/maps" : "here: /tmp/hexplan-home/.local/share/hexplan/maps";
+    EXPECT_NE(out.find(expected), std::string::npos) << out;
+  }
+}
