@@ -138,9 +138,7 @@ bool TransitionModel::swing_legs_land(const HexState& x, LegMask s, const Vec2& 
   for (int i = 0; i < kLegs; ++i) {
     if (has_leg(s, i) || has_leg(x.broken, i)) continue;  // a support leg, or one that never lands again
     const bool found = terrain_.any_in(workspace(i, body), [&](FootholdId id, const Vec2&) {
-      for (int j = 0; j < kLegs; ++j)
-        if (has_leg(s, j) && x.foot[j] == id) return false;  // a support foot stands there
-      return true;
+      return !x.foot_on(id, s);  // not where a support foot stands
     });
     if (!found) return false;
   }

@@ -93,7 +93,6 @@ void TransitionModel::set_landing(const HexState& x, LegMask s, const Vec2& body
   y.broken = faults_.at(y.index);
   y.replaced = step < params_.progress_eps;
   y.advance = advance_of(body);
-  y.can_swing = -1;  // not known for the new feet
 }
 
 bool TransitionModel::land_at(const HexState& x, LegMask s, const Vec2& body, double step, int count,

@@ -114,9 +114,7 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
     FootholdId best_id = kNoFoothold, best_restoring = kNoFoothold;
     double best = now + p.progress_eps, best_restoring_score = -std::numeric_limits<double>::infinity();
     for (FootholdId id : ids) {
-      bool occupied = false;
-      for (int i = 0; i < kLegs; ++i) occupied = occupied || (has_leg(ground, i) && x.foot[i] == id);
-      if (occupied) continue;
+      if (x.foot_on(id, ground)) continue;
       const Vec2& q = terrain.foothold(id);
       const double sc = score(q, ws.exit_distance(q, back));
       if (sc >= best && (best_id == kNoFoothold || sc > best)) {
@@ -140,7 +138,6 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
     y.index = static_cast<std::uint16_t>(std::min<int>(x.index + 1, 65535));
     y.broken = model.faults().at(y.index);
     y.replaced = true;
-    y.can_swing = -1;
     n = 0;
     for (int i = 0; i < kLegs; ++i)
       if (has_leg(ground, i)) pts[n++] = terrain.foothold(y.foot[i]);
@@ -224,11 +221,11 @@ void TransitionModel::list_successors(const HexState& x, std::vector<HexState>& 
   }
   // Every working leg can swing again (§7.5): from a state that can, no action enters one
   // that cannot. The check needs the feet, so every listed action is landed first.
-  if (swing_reach_applies(x) && can_swing(x)) {
+  if (swing_reach_applies(x) && every_leg_can_swing(x)) {
     std::size_t n = 0;
     for (HexState& y : out) {
       land_listed(x, y);
-      if (can_swing(y)) out[n++] = y;
+      if (every_leg_can_swing(y)) out[n++] = y;
     }
     out.resize(n);
   }
@@ -246,7 +243,7 @@ bool TransitionModel::expert_step(const HexState& x, HexState& next) const {
   auto& options = scratch_options_;
   feasible_supports(x, options);
   auto& landed = scratch_states_;
-  const bool x_can = swing_reach_applies(x) && can_swing(x);
+  const bool x_can = swing_reach_applies(x) && every_leg_can_swing(x);
   auto try_option = [&](const SupportOption& opt) {
     landed.clear();
     if (!land(x, opt, opt.max_step, 1, landed) || is_null(x, landed[0]) || !keeps_swing_reach(x, x_can, landed[0]))
@@ -406,7 +403,7 @@ bool TransitionModel::random_step(const HexState& x, Rng& rng, HexState& next) c
       landed.clear();
       taken = land(x, option[k], steps[j], per, landed) && combo < landed.size() && !is_null(x, landed[combo]);
       if (taken && reach) {
-        if (x_can < 0) x_can = can_swing(x) ? 1 : 0;
+        if (x_can < 0) x_can = every_leg_can_swing(x) ? 1 : 0;
         taken = keeps_swing_reach(x, x_can == 1, landed[combo]);
       }
     }
@@ -450,11 +447,7 @@ std::string TransitionModel::scheduled_step(const HexState& x, LegMask support, 
       scratch_ids_.clear();
       terrain_.query(workspace(i, body), scratch_ids_);
       bool free = false;
-      for (FootholdId id : scratch_ids_) {
-        bool occupied = false;
-        for (int j = 0; j < kLegs; ++j) occupied = occupied || (has_leg(support, j) && x.foot[j] == id);
-        free = free || !occupied;
-      }
+      for (FootholdId id : scratch_ids_) free = free || !x.foot_on(id, support);
       if (!free) without |= leg_bit(i);
     }
     if (without) return "swing leg " + leg_list(without) + " has no foothold in its workspace";

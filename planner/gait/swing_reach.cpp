@@ -73,7 +73,7 @@ bool TransitionModel::every_leg_can_swing_uncached(const HexState& z) const {
   // Legs in turn from the one whose re-placement answered last (an order only).
   for (int t = 0; t < kLegs; ++t) {
     const int j = (last_replaced_helper_ + t) % kLegs;
-    if (j == r0 || !has_leg(working, j) || leg_count(ground) < 4 ||
+    if (j == r0 || !has_leg(working, j) ||
         support_margin(z, static_cast<LegMask>(ground & ~leg_bit(j)), z.body) < need)
       continue;  // j cannot be lifted with the body still
     // A foothold f of j can let r0 lift only from beyond every edge of the hull of the other
@@ -103,9 +103,7 @@ bool TransitionModel::every_leg_can_swing_uncached(const HexState& z) const {
       bool beyond = true;
       for (int k = 0; k < n_near && beyond; ++k) beyond = cross(near_e[k], f - near_a[k]) < 0;
       if (!beyond) continue;
-      bool occupied = false;
-      for (int i = 0; i < kLegs; ++i) occupied = occupied || (has_leg(ground, i) && z.foot[i] == id);
-      if (!occupied && every_leg_liftable(z, j, id)) {
+      if (!z.foot_on(id, ground) && every_leg_liftable(z, j, id)) {
         last_replaced_helper_ = j;
         return true;
       }

@@ -67,11 +67,14 @@ struct HexState {
   // A listed successor whose feet are not chosen yet (TransitionModel::list_successors):
   // only body, step and support are set until TransitionModel::land_listed completes it.
   bool unlanded = false;
-  // TransitionModel::every_leg_can_swing(*this) once known (1 or 0; -1: not yet), set by the
-  // policies that check it so that the state they lead to is not checked twice.
-  std::int8_t can_swing = -1;
   std::uint16_t index = 0;    // transitions from the start (saturates at 65535)
 
+  // Whether a foot of one of `legs` stands on foothold `id` (the foothold is taken).
+  bool foot_on(FootholdId id, LegMask legs) const {
+    for (int i = 0; i < kLegs; ++i)
+      if (has_leg(legs, i) && foot[i] == id) return true;
+    return false;
+  }
   LegMask contact() const {
     LegMask m = 0;
     for (int i = 0; i < kLegs; ++i)
@@ -216,17 +219,9 @@ public:
   // Whether a transition x -> y keeps §7.5: y can swing every leg, or x could not (a fault
   // that just struck may leave a state that cannot; the walk then goes on unconstrained
   // until it reaches one that can). x_can is every_leg_can_swing(x).
-  // Sets y.can_swing when it computes it.
-  bool keeps_swing_reach(const HexState& x, bool x_can, HexState& y) const {
-    if (!x_can || !swing_reach_applies(x)) return true;
-    return can_swing(y);
+  bool keeps_swing_reach(const HexState& x, bool x_can, const HexState& y) const {
+    return !x_can || !swing_reach_applies(x) || every_leg_can_swing(y);
   }
-  // every_leg_can_swing(z), from z.can_swing when known (and recorded there).
-  bool can_swing(HexState& z) const {
-    if (z.can_swing < 0) z.can_swing = every_leg_can_swing(z) ? 1 : 0;
-    return z.can_swing == 1;
-  }
-  bool can_swing(const HexState& z) const { return z.can_swing >= 0 ? z.can_swing == 1 : every_leg_can_swing(z); }
 
   // The foothold score of docs/model.md §6.3 for the legs `swing` at state x: ω_L · their
   // mean KM along MD (0 for a leg that is up) + ω_M · SM(x).
