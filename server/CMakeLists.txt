@@ -21,9 +21,33 @@ add_library(hexplan_cli STATIC
   cli/render_command.cpp
   cli/serve_command.cpp
   cli/faults.cpp
+  cli/provenance.cpp
+  cli/sweep.cpp
+  cli/sweep_mpi.cpp
+  cli/sweep_outputs.cpp
+  cli/sweep_records.cpp
+  cli/sweep_spec.cpp
 )
 target_include_directories(hexplan_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(hexplan_cli PUBLIC hexplan_io hexplan_http hexplan_renderer Threads::Threads PRIVATE hexplan_warnings)
+# The build's git commit for provenance (cli/provenance.cpp): regenerated at every build,
+# rewritten only when it changes (cmake/commit.cmake).
+set(HEXPLAN_GENERATED_DIR ${CMAKE_BINARY_DIR}/generated)
+add_custom_target(hexplan_commit_header
+  COMMAND ${CMAKE_COMMAND} -DSRC=${HEXPLAN_SOURCE_ROOT} -DOUT=${HEXPLAN_GENERATED_DIR}/hexplan_commit.h
+          -P ${HEXPLAN_SOURCE_ROOT}/cmake/commit.cmake
+  BYPRODUCTS ${HEXPLAN_GENERATED_DIR}/hexplan_commit.h
+  COMMENT "hexplan: the build's git commit")
+add_dependencies(hexplan_cli hexplan_commit_header)
+target_include_directories(hexplan_cli PRIVATE ${HEXPLAN_GENERATED_DIR})
+target_compile_definitions(hexplan_cli PRIVATE HEXPLAN_VERSION="${PROJECT_VERSION}")
+# `mpirun -np N hexplan sweep` (docs/sweep.md "MPI"): Debian's Open MPI.
+option(HEXPLAN_MPI "Build hexplan sweep's MPI ranks (Open MPI)" OFF)
+if(HEXPLAN_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_link_libraries(hexplan_cli PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(cli/sweep_mpi.cpp PROPERTIES COMPILE_DEFINITIONS HEXPLAN_WITH_MPI)
+endif()
 target_precompile_headers(hexplan_cli PRIVATE <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>)
 
 add_executable(hexplan cli/main.cpp)

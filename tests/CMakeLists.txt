@@ -32,6 +32,7 @@ gtest_discover_tests(io_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "HEXPL
 add_subdirectory(render)
 add_subdirectory(http)
 add_subdirectory(bench_bookkeeping)
+add_subdirectory(sweep)
 add_subdirectory(install)
 
 # Short libFuzzer runs of tests/fuzz (3 s per target from the committed seed corpus):

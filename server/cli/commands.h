@@ -23,5 +23,7 @@ std::filesystem::path default_maps_dir();
 std::string serve_details();
 int bench_command(const Argv& args);   // server/cli/bench
 int faults_command(const Argv& args);  // server/cli/faults
+int sweep_command(const Argv& args);   // server/cli/sweep
+int merge_command(const Argv& args);   // server/cli/sweep
 
 }  // namespace hexplan::cli

@@ -47,6 +47,24 @@ std::string faults_details() {
     "  Every plan is saved and re-checked as `hexplan check` does; an invalid plan makes the command exit 1.\n";
 }
 
+std::string sweep_details() {
+  return
+    "  Runs every run of SPEC (docs/sweep.md: maps, methods, seeds, faults, presets, a parameter grid; their cross\n"
+    "  product), each in a child process, --jobs at once (default: one per core). Each run's record is appended to\n"
+    "  DIR/records.jsonl as it ends; at the end DIR gets outcomes.csv, results.csv, summary.md (and ompl/*.log with\n"
+    "  --format csv,ompl). Ctrl-C keeps what finished; --resume runs what DIR does not record yet.\n"
+    "  --shard K/N runs the runs whose index is K-1 modulo N; inside a Slurm job array the shard is read from\n"
+    "  SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT. Under mpirun (a build with -DHEXPLAN_MPI=ON) rank 0 hands runs\n"
+    "  to the other ranks as they free up and runs --jobs (default 1) of its own.\n";
+}
+
+std::string merge_details() {
+  return
+    "  Joins sweep folders of one spec and one hexplan version (shards, or a resumed run) into --out, refusing a\n"
+    "  folder of another spec or version with the reason. Names the runs that are duplicated (the first folder's\n"
+    "  record is kept) and missing; exits 1 when runs are missing (the merged folder is written all the same).\n";
+}
+
 const Command kCommands[] = {
     {"plan", "plan --map NAME|PATH --method M [--seed N] [--preset extended|paper] [--broken 2,5] [--fault LEG[@STEP]]... [--set name=value]... [--robot NAME|PATH] [--tree] [--out FILE]",
      hexplan::cli::plan_command},
@@ -62,6 +80,9 @@ const Command kCommands[] = {
      hexplan::cli::bench_command},
     {"faults", "faults [--maps flat,segmented,hole,trenches,bricks | --family NAME[,NAME...] --count N [--first-seed S]] [--sets singles,opposite,pairs,none] [--fault-steps K[,K...]|A-B] [--methods sliding-mcts] [--seeds N] [--jobs N] [--preset extended|paper] [--set name=value]... [--out DIR]",
      hexplan::cli::faults_command, faults_details},
+    {"sweep", "sweep SPEC.json --out DIR [--jobs N] [--resume] [--shard K/N] [--format csv,ompl] [--no-figures]",
+     hexplan::cli::sweep_command, sweep_details},
+    {"merge", "merge DIR... --out DIR [--format csv,ompl] [--no-figures]", hexplan::cli::merge_command, merge_details},
 };
 
 void usage(std::FILE* to) {
