@@ -11,7 +11,9 @@ RUN_PACKAGES=(cmake g++ make pkg-config libeigen3-dev nlohmann-json3-dev libcpp-
 # tool's package here, one word each.
 TEST_PACKAGES=(libgtest-dev chromium
                clang libclang-rt-14-dev  # clang: the libFuzzer targets of tests/fuzz (scripts/fuzz)
-               iproute2)                 # ss: the server's listen backlog (tests/http/attack_test.cpp)
+               iproute2                  # ss: the server's listen backlog (tests/http/attack_test.cpp)
+               libopenmpi-dev openmpi-bin  # the sweep's MPI build and mpirun (tests/sweep, docs/sweep.md)
+               ompl-demos sqlite3)       # ompl_benchmark_statistics and its database (tests/sweep)
 # Commands the tests need, as COMMAND:PACKAGE. The package is installed only when the
 # command is missing: a Node.js from elsewhere brings its own npm, which Debian's npm
 # package would conflict with. Debian 12's nodejs (18.x) is enough (tests/e2e/package.json).
