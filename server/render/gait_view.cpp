@@ -11,15 +11,16 @@ namespace hexplan::render {
 
 namespace {
 
-// Paper Fig. 13's three colours for the planner's leg phases (plan/gait_chart.h): a leg
-// carrying the body is support, broken or not; a leg up at the end (broken, or held up for
-// want of a foothold) is fault.
+// Paper Fig. 13's colours for the planner's leg phases (plan/gait_chart.h), as the page's
+// gait chart draws them (web/js/gaitchart.js): a leg carrying the body is support (yellow),
+// broken or not; a lifted broken leg is red; a healthy leg held up for want of a foothold
+// is grey (not a fault of the leg: the terrain offers it no foothold).
 Rgba cell_color(LegPhase p) {
   switch (p) {
     case LegPhase::Support:
     case LegPhase::BrokenSupport: return colors::gait_support;
     case LegPhase::Swing: return colors::gait_swing;
-    case LegPhase::Held:
+    case LegPhase::Held: return colors::gait_held;
     case LegPhase::Broken: return colors::gait_fault;
   }
   return colors::gait_fault;
@@ -28,7 +29,8 @@ Rgba cell_color(LegPhase p) {
 std::vector<LegendEntry> gait_legend() {
   return {{"support", colors::gait_support, LegendMark::Box},
           {"swing", colors::gait_swing, LegendMark::Box},
-          {"fault", colors::gait_fault, LegendMark::Box}};
+          {"broken", colors::gait_fault, LegendMark::Box},
+          {"held up (no foothold)", colors::gait_held, LegendMark::Box}};
 }
 
 }  // namespace

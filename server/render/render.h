@@ -14,8 +14,8 @@
 //   3d     perspective view of the robot on the terrain at step K: body, three-link legs
 //          (coxa, thigh, shank; the knee from 2-link inverse kinematics in the leg plane),
 //          feet, swing trajectories of the transitions up to K.
-//   gait   the gait chart (paper Fig. 13): support yellow, swing black, fault red, legs
-//          L1..L6, step numbers.
+//   gait   the gait chart (paper Fig. 13): support yellow, swing black, broken red, held up
+//          for want of a foothold grey (as the page draws it), legs L1..L6, step numbers.
 //   tree   the search tree: node size by visits, colour by value, the committed path
 //          highlighted (needs the tree: `hexplan plan --tree`).
 //   sheet  top view, gait chart and the metrics on one image, titled with map, method, seed.

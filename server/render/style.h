@@ -52,7 +52,8 @@ constexpr Rgba goal = rgb(0, 150, 60);
 // Gait chart (paper Fig. 13)
 constexpr Rgba gait_support = rgb(245, 200, 0);
 constexpr Rgba gait_swing = rgb(20, 20, 20);
-constexpr Rgba gait_fault = rgb(214, 39, 40);
+constexpr Rgba gait_fault = rgb(214, 39, 40);  // broken and up (the page's #d32f2f family)
+constexpr Rgba gait_held = rgb(158, 158, 158);  // held up for want of a foothold: grey, as on the page (#9e9e9e)
 }  // namespace colors
 
 // One colour per series (method) in charts: the ten "tab10" colours, distinguishable and

@@ -12,8 +12,9 @@
 namespace hexplan::render {
 
 // Gait chart (paper Fig. 13) in `area`: one row per leg L1..L6, one column per transition
-// k >= 1: support (yellow) when the leg supports transition k, fault (red) when it is up at
-// the end of k and is not a support leg, else swing (black). `step` is outlined.
+// k >= 1: support (yellow) when the leg supports transition k; when it is up at the end of k
+// and is not a support leg, broken (red) for a broken leg and held up (grey) for a healthy
+// one with no foothold it can reach; else swing (black). `step` is outlined.
 void draw_gait_chart(Canvas& canvas, const Plan& plan, int step, const Rect& area, const Style& style,
                      const std::string& title);
 // The gait chart's cell grid inside `area`: column k-1 is transition k, row i is leg L(i+1).

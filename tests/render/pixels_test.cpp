@@ -113,18 +113,23 @@ TEST(GaitView, EveryCellHasTheColourOfItsLegState) {
   // white gap of at most max(1, round(scale)) px on each side) covers at least the pixels
   // lying wholly inside the cell shrunk by that gap, and at most the pixels the whole cell
   // touches.
-  const Rgba palette[3] = {colors::gait_support, colors::gait_swing, colors::gait_fault};
-  long inner[3] = {0, 0, 0}, outer[3] = {0, 0, 0};
+  // As the page draws it (web/js/gaitchart.js): a leg held up for want of a foothold grey,
+  // a broken one red.
+  const Rgba palette[4] = {colors::gait_support, colors::gait_swing, colors::gait_fault, colors::gait_held};
+  long inner[4] = {0, 0, 0, 0}, outer[4] = {0, 0, 0, 0};
   const double gap = std::max(1.0, std::round(Style::for_size(w, h).scale));
   auto inside = [](double a0, double a1) { return std::max(0L, static_cast<long>(std::floor(a1)) - static_cast<long>(std::ceil(a0))); };
   auto touched = [](double a0, double a1) { return std::max(0L, static_cast<long>(std::ceil(a1)) - static_cast<long>(std::floor(a0))); };
   for (std::size_t k = 1; k < plan.states.size(); ++k) {
     const StateRecord& s = plan.states[k];
     for (int leg = 0; leg < kLegs; ++leg) {
-      // Paper Fig. 13: support yellow; up at the end and not support: fault red; else swing black.
+      // Paper Fig. 13: support yellow; up at the end and not support: red when the leg is
+      // broken (at the start or by a fault before transition k), grey when it is healthy and
+      // held up for want of a foothold; else swing black.
       const bool sup = s.support && has_leg(*s.support, leg);
       const bool up = !has_leg(s.contact, leg);
-      const int cls = sup ? 0 : up ? 2 : 1;
+      const bool broken = has_leg(plan.faults.at(static_cast<int>(k) - 1), leg);
+      const int cls = sup ? 0 : up ? (broken ? 2 : 3) : 1;
       const Rect c = g.cell(static_cast<int>(k), leg);
       EXPECT_TRUE(near_color(img, {c.cx(), c.cy()}, palette[cls], 0)) << "transition " << k << ", L" << leg + 1;
       inner[cls] += inside(c.x + gap, c.right() - gap) * inside(c.y + gap, c.bottom() - gap);
@@ -132,12 +137,12 @@ TEST(GaitView, EveryCellHasTheColourOfItsLegState) {
     }
   }
   // The pixels of the rendered chart area with exactly each colour.
-  long count[3] = {0, 0, 0};
+  long count[4] = {0, 0, 0, 0};
   for (int y = static_cast<int>(std::floor(g.cells.y)); y < static_cast<int>(std::ceil(g.cells.bottom())); ++y)
     for (int x = static_cast<int>(std::floor(g.cells.x)); x < static_cast<int>(std::ceil(g.cells.right())); ++x)
-      for (int c = 0; c < 3; ++c) count[c] += img.at(x, y) == palette[c] ? 1 : 0;
-  const char* name[3] = {"support", "swing", "fault"};
-  for (int c = 0; c < 3; ++c) {
+      for (int c = 0; c < 4; ++c) count[c] += img.at(x, y) == palette[c] ? 1 : 0;
+  const char* name[4] = {"support", "swing", "broken", "held up"};
+  for (int c = 0; c < 4; ++c) {
     EXPECT_GT(inner[c], 0) << name[c];  // the plan has cells of every kind
     EXPECT_GE(count[c], inner[c]) << name[c] << " pixels";
     EXPECT_LE(count[c], outer[c]) << name[c] << " pixels";

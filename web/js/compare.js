@@ -2,6 +2,7 @@
 // their metrics in one table and their paths side by side, each on a small copy of the map
 // (and all together on the main map). At most four runs go at once (the server's cap);
 // the rest wait for a slot.
+import { term } from './glossary.js';
 import { api } from './api.js';
 import { fmtCount } from './ui.js';
 import { plural } from './shown.js';
@@ -189,7 +190,11 @@ export class Compare {
       ['SM m', (r) => r.mean_margin, 'max'], ['time s', (r) => r.planning_time_s, 'min'], ['nodes', (r) => r.nodes]];
     const bestRun = this.best();
     const head = document.createElement('tr');
-    for (const [name] of cols) { const th = document.createElement('th'); th.textContent = name; head.appendChild(th); }
+    for (const [name] of cols) {
+      const th = document.createElement('th');
+      if (name === 'SM m') th.innerHTML = `${term('sm', 'SM')} m`; else th.textContent = name;
+      head.appendChild(th);
+    }
     t.appendChild(head);
     // "best" only among the runs that reached the goal: a run that failed quickly is not
     // the fastest, and one that got stuck has no meaningful step statistics

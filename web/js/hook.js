@@ -4,6 +4,8 @@
 // Nothing in it drives the page or measures it: tests act through the page's controls, and
 // the benchmarks measure frames with their own requestAnimationFrame counter.
 
+import { highlightedGhost } from './maplayers.js';
+
 export function installHook(app, parts) {
   const { run, gait, player, treeView, methods, compare, doc } = parts;
   const state = () => {
@@ -31,6 +33,8 @@ export function installHook(app, parts) {
       method: methods.method,
       phasesPending: run.phasesPending,
       caption: document.querySelector('#caption').textContent,
+      // the rollout the map highlights (with its label), of the latest iteration's rollouts
+      rollout: (() => { const gs = app.ghosts || [], i = highlightedGhost(gs); return i >= 0 ? { node: gs[i].node, advance: gs[i].advance, group: gs.filter((g) => g.group === gs[i].group).length } : null; })(),
       compare: compare.snapshot(),
     };
   };

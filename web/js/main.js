@@ -26,6 +26,7 @@ import { installSearchPanel } from './searchpanel.js';
 import { installPlaybackPanel } from './playbackpanel.js';
 import { installUrlSync } from './urlsync.js';
 import { installShown } from './shown.js';
+import { installGlossary } from './glossary.js';
 
 const app = {
   doc: new MapDoc(emptyMap()),
@@ -178,6 +179,7 @@ function bindControls() {
   }
   $('#share').addEventListener('click', share);
   $('#help-button').addEventListener('click', () => $('#help-dialog').showModal());
+  installGlossary();
   for (const b of $$('.tabs button')) b.addEventListener('click', () => showTab(b.dataset.tab));
   document.addEventListener('keydown', onKey);
   // leaving the page cancels its active run, so it does not hold one of the server's run slots
@@ -199,6 +201,9 @@ function onKey(e) {
   const mod = e.ctrlKey || e.metaKey;
   if (mod && e.key.toLowerCase() === 's') { e.preventDefault(); ctx.mapPanel.saveMap(); return; }
   if (typing) return;
+  // a dialog (help, glossary) takes the keys while it is open: Esc closes it and nothing
+  // else (never the run), letters do not switch tools behind it
+  if (document.querySelector('dialog[open]')) return;
   if (mod && e.key.toLowerCase() === 'z') { e.preventDefault(); if (e.shiftKey) ctx.mapPanel.redo(); else ctx.mapPanel.undo(); return; }
   if (mod && e.key.toLowerCase() === 'y') { e.preventDefault(); ctx.mapPanel.redo(); return; }
   if (mod || e.altKey) return;

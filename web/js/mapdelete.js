@@ -1,7 +1,8 @@
 // The map picker's Delete button: deletes the selected saved map on the server
 // (DELETE /api/maps/{name}, docs/api.md) after a confirmation, then drops it from the
 // picker. Built-in maps cannot be deleted: the button is disabled for them. Self-contained:
-// it watches the picker (the map panel rebuilds its options) and tells the page with a
+// it watches the picker (the map panel rebuilds its options and sets its value; a change
+// of either updates the button at once, without polling) and tells the page with a
 // `hexplan:map-deleted` event (detail: the name), on which the map panel marks the open
 // map unsaved, rewrites the address and says what happened.
 import { api } from './api.js';
@@ -43,6 +44,13 @@ if (select && button) {
   button.addEventListener('click', onDelete);
   select.addEventListener('change', update);
   new MutationObserver(update).observe(select, { childList: true, subtree: true, attributes: true, attributeFilter: ['disabled'] });
-  setInterval(update, 500);  // the map panel also sets the picker's value without an event
+  // the map panel and the address also set the picker's value from code, which fires no
+  // event: this picker's own `value` setter tells the button at once (no polling)
+  const own = Object.getOwnPropertyDescriptor(HTMLSelectElement.prototype, 'value');
+  Object.defineProperty(select, 'value', {
+    configurable: true,
+    get() { return own.get.call(this); },
+    set(v) { own.set.call(this, v); update(); },
+  });
   update();
 }

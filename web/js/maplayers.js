@@ -9,6 +9,17 @@ import { NONE } from './tree.js';
 // How long a stepped rollout takes to draw itself on the map (ms).
 export const GHOST_GROW_MS = 700;
 
+// The rollout the map highlights: of the latest group (one iteration's rollouts: Fast-MCTS
+// rolls out every new child), the farthest, the first of equals, as the caption and the
+// teaching table name it (caption.js fastChoice); -1 when there is none.
+export function highlightedGhost(ghosts) {
+  if (!ghosts.length) return -1;
+  const group = ghosts[ghosts.length - 1].group;
+  let hi = -1;
+  ghosts.forEach((g, i) => { if (g.group === group && (hi < 0 || g.advance > ghosts[hi].advance)) hi = i; });
+  return hi;
+}
+
 export function installMapLayers(view, app) {
   view.addLayer((ctx, v) => {
     // compare paths
@@ -45,8 +56,13 @@ export function installMapLayers(view, app) {
     if (!app.layers.ghosts || !app.ghosts().length) return;
     const robot = app.robot();
     let growing = false;
-    app.ghosts().forEach((g, gi) => {
-      const fresh = gi === app.ghosts().length - 1;
+    const gs = app.ghosts(), hi = highlightedGhost(gs);
+    const groupSize = hi >= 0 ? gs.filter((g) => g.group === gs[hi].group).length : 0;
+    // the highlighted one last, on top of the others
+    const order = gs.map((g, i) => i).filter((i) => i !== hi).concat(hi >= 0 ? [hi] : []);
+    order.forEach((gi) => {
+      let g = gs[gi];
+      const fresh = gi === hi;
       const alpha = fresh ? 0.9 : 0.25;
       // a stepped rollout is drawn as it happens: its states appear one by one over
       // GHOST_GROW_MS (g.t0 set), the others at once
@@ -64,7 +80,14 @@ export function installMapLayers(view, app) {
         const e = g.points[g.points.length - 1];
         const [x, y] = v.w2s(e[0], e[1]);
         ctx.fillStyle = '#7b1fa2'; ctx.font = '10px "DejaVu Sans", sans-serif';
-        if (!growing) ctx.fillText(`rollout end ${fmt(g.advance, 2)} m`, x + 6, y - 6);
+        // the label above the path line, on a white halo, so no line crosses its figures
+        if (!growing) {
+          const text = groupSize > 1 ? `farthest rollout (node ${g.node}): ${fmt(g.advance, 3)} m` : `rollout end (node ${g.node}): ${fmt(g.advance, 3)} m`;
+          ctx.textBaseline = 'bottom'; ctx.textAlign = 'left';
+          ctx.lineWidth = 3; ctx.strokeStyle = 'rgba(255,255,255,0.92)'; ctx.lineJoin = 'round';
+          ctx.strokeText(text, x + 6, y - 9);
+          ctx.fillText(text, x + 6, y - 9);
+        }
       }
     });
     if (growing) requestAnimationFrame(() => v.invalidate());

@@ -1,6 +1,7 @@
 // The method panel: the method list from GET /api/methods and a form for the parameters
 // from GET /api/params (default, range, unit, help), showing the ones the chosen method
 // reads. Only values that differ from the default are sent with a run.
+import { usesExpert } from './methodkind.js';
 
 // Which methods a parameter's `methods` text names ("all", "mcts methods", "rollouts",
 // "free-gait, rollouts", "mcts, sliding-mcts", ...).
@@ -10,7 +11,7 @@ export function paramApplies(p, method, methods) {
   return String(p.methods || 'all').split(',').map((t) => t.trim()).some((t) => {
     if (t === 'all') return true;
     if (t === 'mcts methods' || t === 'search') return search;
-    if (t === 'rollouts') return method.startsWith('fast-mcts-expert') || method === 'fast-mcts-expert';
+    if (t === 'rollouts') return usesExpert(method);
     return t === method;
   });
 }

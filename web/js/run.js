@@ -2,6 +2,7 @@
 // stream into the tree store, the committed states and the gait rows, plays the phases of
 // a single stepped iteration one at a time (select, expand, rollout, backup) with a caption
 // for each, and fetches the plan when the run ends.
+import { isFast } from './methodkind.js';
 import { api, followRun } from './api.js';
 import { TreeStore, NONE } from './tree.js';
 import * as cap from './caption.js';
@@ -304,17 +305,21 @@ export class RunController {
         break;
       case 'select':
         this.finishRolloutGroup();
-        this.highlights = { select: { path: ev.path || [], ucb: ev.ucb || [], skipped: ev.skipped || [] } };
         this.captions = [cap.captionSelect(ev, t, m, c)];
         // the numbers UCB compared, from the tree as it is before this iteration's backup
         this.teach = { select: { path: ev.path || [], levels: cap.selectLevels(ev, t, c) } };
+        // the tree's UCB labels in each level's digits, as the caption and the table
+        this.highlights = { select: { path: ev.path || [], ucb: ev.ucb || [], skipped: ev.skipped || [], digits: this.teach.select.levels.map((L) => L.digits), shown: this.teach.select.levels.map((L) => (L.rows.find((r) => r.chosen) || L).ucb) } };
         this.hooks.phase('select');
         break;
       case 'expand':
         this.highlights.expanded = ev.node;
-        if (m.startsWith('fast')) {
+        if (isFast(m)) {
+          // Fast-MCTS has no select event: its expand starts the iteration, and the
+          // caption with it (never the earlier iterations' words)
           this.highlights = { expanded: ev.node };
           this.teach = { fast: cap.fastIteration(ev, t, this.masterReach) };
+          this.captions = [];
         }
         this.captions.push(cap.captionExpand(ev, t, m));
         if (this.teach) this.teach.expanded = ev.node;
@@ -348,7 +353,7 @@ export class RunController {
         break;
       case 'root_slid':
         t.setRoot(ev.root);
-        this.captions.push(`<b>Slide.</b> The decision's ${this.params.n_samp ?? 500} samples are done: the sliding root moves from node ${ev.old_root} to its best child, node ${ev.root}, keeping that subtree.`);
+        this.captions.push(`<b>Slide.</b> The decision's ${this.paramValue('n_samp')} samples are done: the sliding root moves from node ${ev.old_root} to its best child, node ${ev.root}, keeping that subtree.`);
         break;
       case 'search_reset':
         this.searchResets++;

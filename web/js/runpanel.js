@@ -1,6 +1,7 @@
 // The run panel: Run / Step / Pause / Cancel, the run box (status, progress, metrics), the
 // exports of a finished run (plan JSON, server-rendered pictures), and what the run's
 // events do to the rest of the page (ghost rollouts, live states, the finished plan).
+import { isFast } from './methodkind.js';
 import { api } from './api.js';
 import { $, $$, toast, fmt, fmtCount, download, downloadBlob, setText, setDisabled } from './ui.js';
 import { validateMap } from './mapmodel.js';
@@ -140,12 +141,15 @@ export function installRunPanel(ctx) {
     if (run.uiStatus === 'error') $('#metrics').textContent = `error: ${msg}`;
   }
 
+  // `group`: the rollouts of one iteration (first: the group's first); the map highlights
+  // the group's farthest (maplayers.js highlightedGhost). Older groups are trimmed first.
+  let ghostGroup = 0;
   function addGhost(ev, first) {
-    if (first) app.ghosts = app.ghosts.slice(-12);
+    if (first) { app.ghosts = app.ghosts.slice(-12); ghostGroup++; }
     // one rollout of a Step 1 grows along its path; Step 10/100 and Fast-MCTS's fans at once
-    const grow = run.animate && ev.points && ev.points.length > 1 && first && !(run.method || '').startsWith('fast');
-    app.ghosts.push({ points: ev.points || [], advance: ev.advance, node: ev.node, t0: grow ? performance.now() : undefined });
-    if (app.ghosts.length > 40) app.ghosts.shift();
+    const grow = run.animate && ev.points && ev.points.length > 1 && first && !isFast(run.method);
+    app.ghosts.push({ points: ev.points || [], advance: ev.advance, node: ev.node, group: ghostGroup, t0: grow ? performance.now() : undefined });
+    while (app.ghosts.length > 40 && app.ghosts[0].group !== ghostGroup) app.ghosts.shift();
     view.invalidate();
   }
 

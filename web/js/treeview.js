@@ -4,6 +4,7 @@
 // iteration (selected path with UCB terms, expanded node, backup values) and the clicked
 // node. Node size grows with visits; colour maps the value (blue low, red high).
 import { NONE } from './tree.js';
+import { depthBelowRoot, fixedD } from './caption.js';
 
 const STOPS = [[0x3b, 0x4c, 0xc0], [0x8d, 0xb0, 0xfe], [0xdd, 0xdd, 0xdd], [0xf4, 0x98, 0x7a], [0xb4, 0x04, 0x26]];
 const LUT = new Uint32Array(256), LUT_DIM = new Uint32Array(256);
@@ -145,10 +146,28 @@ export class TreeView {
     const L = this.lay, W = this.w * this.dpr, H = this.h * this.dpr, pad = 14 * this.dpr;
     const levels = Math.max(1, L.maxDepth - L.minDepth);
     this.kx = L.width > 0 ? (W - 2 * pad) / L.width : 1;
-    // the whole height of the panel: levels spread down to the bottom (a shallow tree's
-    // levels stop at 120 px apart)
-    this.ky = Math.min(120 * this.dpr, (H - 2 * pad - 24 * this.dpr) / levels);
-    this.tx = pad; this.ty = pad + 22 * this.dpr - L.minDepth * this.ky;
+    // the whole height of the panel between the statistics line on top and the value
+    // legend and the scope menu at the bottom (obstacles(): no node is drawn under them);
+    // a shallow tree's levels stop at 120 px apart
+    const ob = this.obstacles();
+    const top = Math.max(pad + 8 * this.dpr, ...ob.filter((b) => b.y < H / 2).map((b) => b.y + b.h + 10 * this.dpr));
+    const bottom = Math.max(pad, ...ob.filter((b) => b.y >= H / 2).map((b) => H - b.y + 10 * this.dpr));
+    this.ky = Math.min(120 * this.dpr, Math.max(1, H - top - bottom) / levels);
+    this.tx = pad; this.ty = top - L.minDepth * this.ky;
+  }
+  // The panels drawn over the canvas (.tree-stats, .tree-legend, .tree-overlay), as device-px
+  // rectangles of the canvas, with a margin of 3 px.
+  obstacles() {
+    const wrap = this.canvas.parentElement;
+    if (!wrap) return [];
+    const c = this.canvas.getBoundingClientRect(), d = this.dpr, m = 3;
+    const out = [];
+    for (const el of wrap.querySelectorAll('.tree-stats, .tree-legend, .tree-overlay')) {
+      const r = el.getBoundingClientRect();
+      if (!r.width || !r.height) continue;
+      out.push({ x: (r.left - c.left - m) * d, y: (r.top - c.top - m) * d, w: (r.width + 2 * m) * d, h: (r.height + 2 * m) * d });
+    }
+    return out;
   }
   // Device-pixel position of a node.
   px(id) { return this.tx + this.lay.lx[id] * this.kx; }
@@ -308,8 +327,8 @@ export class TreeView {
       polyline(h.select.path, 'rgba(36,99,214,0.9)', 3);
       if (h.select.path.length <= 14) {
         h.select.path.slice(1).forEach((id, k) => {
-          const u = h.select.ucb[k];
-          label(id, `UCB ${Number.isFinite(u) ? u.toFixed(3) : '∞'}`, '#1b50b3');
+          const u = h.select.shown && h.select.shown[k] !== undefined ? h.select.shown[k] : h.select.ucb[k];
+          label(id, `UCB ${fixedD(u, (h.select.digits && h.select.digits[k]) || 3)}`, '#1b50b3');
         });
       }
     }
@@ -341,7 +360,7 @@ export class TreeView {
     }
     if (this.hover !== NONE && s.has(this.hover) && L.scope[this.hover] === 1) {
       const n = s.node(this.hover);
-      label(this.hover, `#${n.id}  n=${n.visits}  v=${fmt(n.value)}  d=${n.depth}  ${n.support}`, '#111', -12, 0);
+      label(this.hover, `#${n.id}  n=${n.visits}  v=${fmt(n.value)}  depth ${depthBelowRoot(this.store, n.id) ?? '—'}  ${n.support}`, '#111', -12, 0);
     }
     this.placeLabels(labels);
   }
@@ -353,7 +372,9 @@ export class TreeView {
   placeLabels(labels) {
     const ctx = this.ctx, d = this.dpr, W = this.canvas.width, H = this.canvas.height;
     ctx.font = `${10 * d}px "DejaVu Sans", sans-serif`;
-    const boxes = [];
+    // the statistics, the value legend and the scope menu are drawn over the canvas: no
+    // label goes under them
+    const boxes = this.obstacles();
     const free = (b) => boxes.every((o) => b.x + b.w <= o.x || o.x + o.w <= b.x || b.y + b.h <= o.y || o.y + o.h <= b.y);
     const order = labels.map((l, k) => [l, k]).sort((a, b) => a[0].priority - b[0].priority || a[1] - b[1]).map((p) => p[0]);
     this.placed = [];

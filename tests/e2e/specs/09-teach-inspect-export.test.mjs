@@ -40,7 +40,7 @@ test('Sliding-MCTS stepped: the UCB table, J terms, and a clicked node drawn fro
     const L0 = sel.levels[0];
     const others = L0.rows.filter((r) => !r.chosen && !r.skipped).sort((a, b) => b.ucb - a.ucb);
     const caption = await page.textContent('#caption');
-    if (others.length) assert.match(caption, new RegExp(`at depth 0 UCB picked node ${L0.chosen} with [0-9.]+ by -?[0-9.]+ over node ${others[0].id} \\(`));
+    if (others.length) assert.match(caption, new RegExp(`: UCB picked node ${L0.chosen} \\(depth 1\\) with [0-9.]+ (by [0-9.]+ over|, tied with) node ${others[0].id} \\(`));
     // the table is on screen: a marked row per level shown, and the skipped ones say so
     assert.equal(await page.locator('#teach tr.chosen').count(), 1);
     assert.equal(await page.locator('#teach tr.skipped').count(), sel.levels[sel.levels.length - 1].rows.filter((r) => r.skipped).length);
