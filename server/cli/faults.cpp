@@ -1,4 +1,5 @@
-// hexplan faults: every single broken leg (6) and every pair (15) on each map, with each
+// hexplan faults: a named spec of `hexplan sweep` (docs/sweep.md; --resume finishes a
+// stopped one). Every single broken leg (6) and every pair (15) on each map, with each
 // method and seed; a CSV, a Markdown table and an SVG picture (fault sets x maps coloured
 // by the advance reached), progress on stderr. For a pair that cannot walk the table says
 // why: no statically stable stance exists (docs/model.md §7.4, with the figure), or the
@@ -14,6 +15,8 @@
 // summary tables on stdout.
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/sweep.h"
+#include "cli/sweep_records.h"
 #include "io/files.h"
 #include "plan/planner.h"
 #include "gait/stance.h"
@@ -70,25 +73,14 @@ struct FaultRun {
   std::string method;
   std::uint64_t seed = 1;
   FaultCase fault;
-  Plan plan;                          // once saved, without the map's footholds (the report needs neither)
+  Plan plan;                          // read back from its file, without the map's footholds; the result from the record
+  std::string status;                 // the record's: a plan status, or timeout, crashed, refused
+  double goal_distance = 0;           // m
   bool done = false;
   std::string file;                   // the saved plan, relative to --out
-  std::vector<Violation> violations;  // `hexplan check` on the saved file
+  std::string check;                  // `hexplan check` on the saved file: "valid" or "invalid: ..."
+  bool valid() const { return check == "valid"; }
 };
-
-// A run not yet planned: its map (family mode: the map's name, with its family and terrain
-// seed), method, planner seed and fault case.
-FaultRun fault_run(const std::string& map, const std::string& method, int seed, const FaultCase& fault,
-                   const std::string& family = {}, std::uint64_t terrain_seed = 0) {
-  FaultRun r;
-  r.map = map;
-  r.family = family;
-  r.terrain_seed = terrain_seed;
-  r.method = method;
-  r.seed = static_cast<std::uint64_t>(seed);
-  r.fault = fault;
-  return r;
-}
 
 std::string csv_field(const std::string& s) {
   std::string out = "\"";
@@ -104,14 +96,6 @@ std::string colour(double fraction) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", r, g, 60);
   return buf;
-}
-
-// The CSV's check column: "valid", or the count and the first violation as `check` prints it.
-std::string check_summary(const std::vector<Violation>& violations) {
-  if (violations.empty()) return "valid";
-  const Violation& v = violations.front();
-  return "invalid: " + std::to_string(violations.size()) + " violations, first at step " + std::to_string(v.step) +
-         (v.leg >= 0 ? ", leg L" + std::to_string(v.leg + 1) : std::string()) + ": " + v.message;
 }
 
 // --sets: singles (each leg alone), opposite (L1+L4, L2+L5, L3+L6), pairs (all 15, the
@@ -164,81 +148,17 @@ std::vector<int> parse_steps(const std::string& text) {
   return {steps.begin(), steps.end()};
 }
 
-// Plans every run on `jobs` threads, saves each plan under out/plans/ and checks the saved file
-// as `hexplan check` does; progress on stderr. Rethrows the first run that threw.
-void run_all(std::vector<FaultRun>& runs, const std::function<MapSpec(const FaultRun&)>& map_of, const Robot& robot,
-             const Params& params, const std::filesystem::path& out, int jobs) {
-  std::atomic<std::size_t> next{0}, finished{0};
-  std::mutex progress_mutex;
-  std::exception_ptr failure;  // the first run that threw (a plan file that cannot be written)
-  const auto t0 = std::chrono::steady_clock::now();
-  auto worker = [&] {
-    for (std::size_t k; (k = next++) < runs.size();) try {
-      FaultRun& r = runs[k];
-      PlanRequest rq;
-      rq.map = map_of(r);
-      rq.robot = robot.geometry();
-      rq.params = params;
-      rq.method = *method_from_name(r.method);
-      rq.seed = r.seed;
-      rq.faults = FaultSchedule::from_mask(r.fault.legs, r.fault.step);
-      r.plan = make_plan(rq);
-      // Save the plan and check it as `hexplan check` would: parsed back from the file.
-      r.file = "plans/" + r.plan.map.name + "-" + r.method + "-" + case_name(r.fault) + "-s" + std::to_string(r.seed) + ".json";
-      const std::string text = io::plan_to_json(r.plan).dump(1) + "\n";
-      io::write_file_atomic(out / r.file, text);
-      r.violations = check_plan(io::plan_from_json(io::parse_json(text, r.file, 64)));
-      // The report needs the result, the states, the start and the goal: not the footholds.
-      r.plan.map.points = {};
-      r.plan.map.regions = {};
-      r.plan.map.holes = {};
-      r.done = true;
-      const std::size_t n = ++finished;
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      std::fprintf(stderr, "faults: %zu/%zu %s %s %s seed %llu: %s %.2f m, %s (%.0f s elapsed)\n", n, runs.size(),
-                   r.plan.map.name.c_str(), case_name(r.fault).c_str(), r.method.c_str(),
-                   static_cast<unsigned long long>(r.seed), status_name(r.plan.result.status), r.plan.result.advance,
-                   r.violations.empty() ? "valid" : "INVALID",
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      if (!failure) failure = std::current_exception();
-      next = runs.size();  // the others stop after their current run
-    }
-  };
-  std::filesystem::create_directories(out / "plans");
-  std::vector<std::thread> pool;
-  for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
-}
-
-// The end of both modes: the invalid plans on stderr, exit 1 when there is any.
-int finish(const std::vector<FaultRun>& runs, const std::filesystem::path& out) {
-  std::size_t invalid = 0;
-  for (const FaultRun& r : runs)
-    if (!r.violations.empty()) {
-      ++invalid;
-      std::fprintf(stderr, "faults: INVALID PLAN %s: %s\n", (out / r.file).string().c_str(), check_summary(r.violations).c_str());
-    }
-  if (invalid > 0) {
-    std::fprintf(stderr, "faults: %zu of %zu plans fail `hexplan check`\n", invalid, runs.size());
-    return 1;
-  }
-  return 0;
-}
-
 // The Markdown lines on the plans' checks (both modes).
 std::string check_lines(const std::vector<FaultRun>& runs) {
   std::ostringstream md;
   std::vector<const FaultRun*> invalid;
   for (const FaultRun& r : runs)
-    if (!r.violations.empty()) invalid.push_back(&r);
+    if (!r.valid()) invalid.push_back(&r);
   if (invalid.empty()) {
     md << "\nEvery one of the " << runs.size() << " plans (in plans/) passes `hexplan check`.\n";
   } else {
     md << "\n**" << invalid.size() << " of the " << runs.size() << " plans fail `hexplan check`:**\n\n";
-    for (const FaultRun* r : invalid) md << "- " << r->file << ": " << check_summary(r->violations) << "\n";
+    for (const FaultRun* r : invalid) md << "- " << r->file << ": " << r->check << "\n";
   }
   return md.str();
 }
@@ -270,10 +190,10 @@ void builtin_report(const std::vector<FaultRun>& runs, const std::vector<FaultCa
     const double goal = (spec.goal - spec.start).norm();
     const StanceCheck& st = stance.at(r.fault.legs);
     csv << case_name(r.fault) << ',' << r.map << ',' << r.method << ',' << r.seed << ',' << params.preset << ','
-        << status_name(res.status) << ',' << (res.reached_goal ? "true" : "false") << ',' << res.advance << ',' << goal
+        << r.status << ',' << (res.reached_goal ? "true" : "false") << ',' << res.advance << ',' << goal
         << ',' << res.steps << ',' << res.time_per_step_ms << ',' << csv_field(res.reason) << ','
         << csv_field(st.possible ? "possible" : st.reason) << ',' << csv_field(r.file) << ','
-        << csv_field(check_summary(r.violations)) << '\n';
+        << csv_field(r.check) << '\n';
   }
   io::write_file_atomic(out / "faults.csv", csv.str());
 
@@ -400,6 +320,8 @@ void family_report(const std::vector<FaultRun>& runs, const std::vector<std::str
       v.cls = "goal";
     } else if (!h->plan.result.reached_goal) {
       v.cls = "healthy-fails";
+    } else if (r.plan.states.empty()) {  // no plan (the run crashed, timed out or was refused)
+      v.cls = "planner";
     } else {
       const FaultProof p = prove_goal_unreachable(robot, r.plan, r.fault.legs, r.fault.step, stance.at(r.fault.legs), params.bm_min);
       v.cls = p.proven ? "impossible" : "planner";
@@ -414,13 +336,13 @@ void family_report(const std::vector<FaultRun>& runs, const std::vector<std::str
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const FaultRun& r = runs[k];
     const PlanResult& res = r.plan.result;
-    const double goal = (r.plan.map.goal - r.plan.map.start).norm();
+    const double goal = r.goal_distance;
     csv << r.family << ',' << r.map << ',' << r.terrain_seed << ',' << r.method << ',' << r.seed << ',' << params.preset
         << ',' << (r.fault.legs == 0 ? std::string("none") : fault_name(r.fault.legs)) << ','
-        << (r.fault.legs == 0 ? std::string() : std::to_string(r.fault.step)) << ',' << status_name(res.status) << ','
+        << (r.fault.legs == 0 ? std::string() : std::to_string(r.fault.step)) << ',' << r.status << ','
         << (res.reached_goal ? "true" : "false") << ',' << res.advance << ',' << goal << ',' << res.steps << ','
         << res.time_per_step_ms << ',' << verdicts[k].cls << ',' << csv_field(verdicts[k].proof) << ','
-        << csv_field(res.reason) << ',' << csv_field(r.file) << ',' << csv_field(check_summary(r.violations)) << '\n';
+        << csv_field(res.reason) << ',' << csv_field(r.file) << ',' << csv_field(r.check) << '\n';
   }
   io::write_file_atomic(out / "families.csv", csv.str());
 
@@ -519,9 +441,81 @@ void family_report(const std::vector<FaultRun>& runs, const std::vector<std::str
 
 }  // namespace
 
+void write_faults_report(const SweepSpec& spec, const std::vector<SweepRecord>& records, const std::filesystem::path& out) {
+  const bool family_mode = spec.report == "families";
+  const Robot robot(io::load_robot(spec.robot));
+  Params params = io::preset_from_text(spec.presets.front());
+  apply_sets(params, spec.combos.front());
+  std::vector<FaultCase> cases;
+  for (const SweepFault& f : spec.faults) cases.push_back({f.legs, f.step});
+  std::map<LegMask, StanceCheck> stance;  // whether each fault set can walk at all (docs/model.md §7.4)
+  for (const FaultCase& c : cases)
+    if (!stance.count(c.legs)) stance[c.legs] = check_stance(robot, static_cast<LegMask>(kAllLegs & ~c.legs), params.bm_min);
+
+  // The runs in the order the command has always listed them: built-in maps by fault case,
+  // map, method and seed; families by family, terrain seed, method, seed and fault case.
+  std::vector<std::pair<std::vector<std::uint64_t>, FaultRun>> keyed;
+  std::vector<std::string> families;
+  for (const SweepRecord& rec : records) {
+    const SweepRun run = spec.run(rec.index);
+    FaultRun r;
+    r.map = run.map->key;
+    r.family = run.map->kind == SweepMap::Kind::Family ? run.map->source : "";
+    r.terrain_seed = run.map->kind == SweepMap::Kind::Family ? run.map->seed : 0;
+    r.method = run.method;
+    r.seed = run.seed;
+    r.fault = {run.fault.legs, run.fault.step};
+    r.status = rec.status;
+    r.goal_distance = rec.goal_distance;
+    r.file = rec.plan;
+    r.check = rec.check;
+    if (family_mode && !rec.plan.empty()) {  // the proofs read the plan's states
+      r.plan = io::plan_from_json(io::parse_json(io::read_file(out / rec.plan), rec.plan, 64));
+      r.plan.map.points = {};
+      r.plan.map.regions = {};
+      r.plan.map.holes = {};
+    }
+    PlanResult& res = r.plan.result;
+    res.reached_goal = rec.reached_goal;
+    res.advance = rec.advance;
+    res.steps = rec.steps;
+    res.time_per_step_ms = rec.time_per_step_ms;
+    res.reason = rec.reason;
+    if (!r.family.empty() && std::find(families.begin(), families.end(), r.family) == families.end()) families.push_back(r.family);
+    const std::uint64_t map_i = static_cast<std::uint64_t>(run.map - spec.maps.data());
+    const std::uint64_t case_i = static_cast<std::uint64_t>(std::find(cases.begin(), cases.end(), r.fault) - cases.begin());
+    const std::uint64_t method_i =
+        static_cast<std::uint64_t>(std::find(spec.methods.begin(), spec.methods.end(), run.method) - spec.methods.begin());
+    keyed.push_back({family_mode ? std::vector<std::uint64_t>{map_i, method_i, run.seed, case_i}
+                                 : std::vector<std::uint64_t>{case_i, map_i, method_i, run.seed},
+                     std::move(r)});
+  }
+  std::stable_sort(keyed.begin(), keyed.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<FaultRun> runs;
+  for (auto& [key, r] : keyed) runs.push_back(std::move(r));
+  const int seeds = static_cast<int>(spec.seeds.size());
+  if (family_mode) {
+    std::uint64_t first = UINT64_MAX;
+    for (const SweepMap& m : spec.maps) first = std::min(first, m.seed);
+    std::string sets_text;
+    for (const std::string& item : spec.fault_items) sets_text += (sets_text.empty() ? "" : ",") + item;
+    std::vector<int> steps(spec.fault_steps.begin(), spec.fault_steps.end());
+    const int count = static_cast<int>(spec.maps.size() / std::max<std::size_t>(1, families.size()));
+    family_report(runs, families, count, first, spec.methods, seeds, cases, sets_text, steps, stance, robot, params, out);
+  } else {
+    std::vector<std::string> maps;
+    std::map<std::string, MapSpec> specs;
+    for (const SweepMap& m : spec.maps) {
+      maps.push_back(m.key);
+      specs[m.key] = m.load();
+    }
+    builtin_report(runs, cases, maps, spec.methods, seeds, specs, stance, params, out);
+  }
+}
+
 int faults_command(const Argv& argv) {
   const Args args(argv, {"maps", "family", "count", "first-seed", "sets", "fault-steps", "methods", "seeds", "out", "preset",
-                         "set", "jobs"});
+                         "set", "jobs"}, {"resume"});
   if (!args.positionals().empty()) throw io::InputError(args.positionals()[0], "unexpected argument");
   const bool family_mode = args.has("family");
   if (family_mode && args.has("maps"))
@@ -529,87 +523,89 @@ int faults_command(const Argv& argv) {
   if (!family_mode)
     for (const char* o : {"count", "first-seed"})
       if (args.has(o)) throw io::InputError(std::string("--") + o, "needs --family (it counts the maps of each family)");
-  const std::vector<std::string> methods = split_list(args.get("methods", "sliding-mcts"));
-  if (methods.empty()) throw io::InputError("--methods", "names no method");
-  for (const std::string& m : methods)
-    if (!method_from_name(m)) throw io::InputError("--methods", "unknown method \"" + m + "\" (see `hexplan methods`)");
   const int seeds = static_cast<int>(args.get_int("seeds", 1, 1, 100));
   const int jobs = static_cast<int>(args.get_int("jobs", 1, 1, 64));
-  Params params = io::preset_from_text(args.get("preset", kDefaultPreset));
-  apply_sets(params, args.all("set"));
-  const std::filesystem::path out = args.get("out", "out/faults");
   // Built-in mode keeps its fault sets (every single leg and every pair); family mode sweeps
-  // the singles and the opposite pairs, and always runs the healthy reference.
+  // the singles and the opposite pairs, and always runs the healthy reference, first.
   const std::string sets_text = args.get("sets", family_mode ? "singles,opposite,none" : "singles,pairs");
   bool with_none = false;
-  const std::vector<LegMask> sets = parse_sets(sets_text, with_none);
-  const std::vector<int> steps = parse_steps(args.get("fault-steps", "0"));
-  std::vector<FaultCase> cases;
-  if (with_none || family_mode) cases.push_back({0, 0});
-  for (LegMask f : sets)
-    for (int k : steps) cases.push_back({f, k});
-  const Robot robot(io::load_robot("elspider"));
-  // Whether each fault set can walk at all (docs/model.md §7.4): after the options are checked
-  // (with five working legs it takes a good part of a second per set).
-  std::map<LegMask, StanceCheck> stance;
-  const auto check_stances = [&] {
-    for (const FaultCase& c : cases)
-      if (!stance.count(c.legs)) stance[c.legs] = check_stance(robot, static_cast<LegMask>(kAllLegs & ~c.legs), params.bm_min);
-  };
+  parse_sets(sets_text, with_none);  // the option's own message on a bad item
+  std::vector<std::string> items;
+  if (with_none || family_mode) items.push_back("none");
+  for (const std::string& item : split_list(sets_text))
+    if (item != "none" && std::find(items.begin(), items.end(), item) == items.end()) items.push_back(item);
+  parse_steps(args.get("fault-steps", "0"));
 
-  std::vector<FaultRun> runs;
+  // The named spec (docs/sweep.md): the command's options as spec fields.
+  io::json spec = {{"name", family_mode ? "faults-families" : "faults"},
+                   {"report", family_mode ? "families" : "faults"},
+                   {"methods", split_list(args.get("methods", "sliding-mcts"))},
+                   {"seeds", "1-" + std::to_string(seeds)},
+                   {"faults", items},
+                   {"fault_steps", args.get("fault-steps", "0")},
+                   {"presets", {args.get("preset", kDefaultPreset)}},
+                   {"save_plans", true}};
+  spec["maps"] = io::json::array();
   if (family_mode) {
-    const std::vector<std::string> known = family_names();
-    std::string known_text;
-    for (const std::string& n : known) known_text += (known_text.empty() ? "" : ", ") + n;
-    const std::vector<std::string> families = split_list(args.get("family"));
-    if (families.empty()) throw io::InputError("--family", "names no family (" + known_text + ")");
-    for (std::size_t i = 0; i < families.size(); ++i) {
-      if (std::find(known.begin(), known.end(), families[i]) == known.end())
-        throw io::InputError("--family", "unknown terrain family \"" + families[i] + "\" (known: " + known_text + ")");
-      if (std::find(families.begin(), families.begin() + static_cast<long>(i), families[i]) != families.begin() + static_cast<long>(i))
-        throw io::InputError("--family", "\"" + families[i] + "\" is listed twice");
-    }
     const int count = static_cast<int>(args.get_int("count", 1, 1, 10000));
     const std::uint64_t first = args.get_seed("first-seed", 1);
     if (static_cast<std::uint64_t>(count - 1) > static_cast<std::uint64_t>(INT64_MAX) - first)
       throw io::InputError("--first-seed", "plus --count passes the largest seed " + std::to_string(INT64_MAX));
+    const std::vector<std::string> families = split_list(args.get("family"));
+    if (families.empty()) throw io::InputError("--family", "names no family");
+    for (std::size_t i = 0; i < families.size(); ++i)
+      if (std::find(families.begin(), families.begin() + static_cast<long>(i), families[i]) != families.begin() + static_cast<long>(i))
+        throw io::InputError("--family", "\"" + families[i] + "\" is listed twice");
     for (const std::string& f : families)
-      for (int i = 0; i < count; ++i) {
-        const std::uint64_t ts = first + static_cast<std::uint64_t>(i);
-        const std::string name = "family-" + f + "-seed" + std::to_string(ts);  // as generate_family names it
-        for (const std::string& method : methods)
-          for (int s = 1; s <= seeds; ++s)
-            for (const FaultCase& c : cases) runs.push_back(fault_run(name, method, s, c, f, ts));
-      }
-    check_stances();
-    // Each run draws its map again (a few milliseconds): the maps are not all held at once.
-    run_all(runs, [](const FaultRun& r) { return make_family_map(r.family, r.terrain_seed); }, robot, params, out, jobs);
-    family_report(runs, families, count, first, methods, seeds, cases, sets_text, steps, stance, robot, params, out);
-    return finish(runs, out);
+      spec["maps"].push_back({{"family", f}, {"seeds", std::to_string(first) + "-" + std::to_string(first + static_cast<std::uint64_t>(count - 1))}});
+  } else {
+    for (const std::string& m : split_list(args.get("maps", "flat,segmented,hole,trenches,bricks"))) spec["maps"].push_back(m);
   }
-
-  const std::vector<std::string> maps = split_list(args.get("maps", "flat,segmented,hole,trenches,bricks"));
-  if (maps.empty()) throw io::InputError("--maps", "names no map");
-  std::map<std::string, MapSpec> specs;
-  std::map<std::string, std::string> map_by_name;  // the plan files are named by the map's name
-  for (const std::string& m : maps) {
-    specs[m] = io::load_map(m);  // fails loudly on a bad name
-    const std::string& name = specs[m].name;
-    if (name.empty() || name.find_first_of("/\\") != std::string::npos || name == "." || name == "..")
-      throw io::InputError("--maps", "map \"" + m + "\" has name \"" + name + "\", which cannot name a plan file");
-    if (map_by_name.count(name) && map_by_name[name] != m)
-      throw io::InputError("--maps", "\"" + map_by_name[name] + "\" and \"" + m + "\" are both named \"" + name + "\"");
-    map_by_name[name] = m;
+  io::json grid = io::json::object();
+  for (const std::string& item : args.all("set")) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw io::InputError("--set", "expects name=value, got \"" + item + "\"");
+    const std::string text = item.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0') throw io::InputError("--set " + item.substr(0, eq), "must be a finite number, got \"" + text + "\"");
+    grid[item.substr(0, eq)] = v;  // the last of a name wins, as `plan --set` does
   }
-  for (const FaultCase& c : cases)
-    for (const std::string& m : maps)
-      for (const std::string& method : methods)
-        for (int s = 1; s <= seeds; ++s) runs.push_back(fault_run(m, method, s, c));
-  check_stances();
-  run_all(runs, [&specs](const FaultRun& r) { return specs.at(r.map); }, robot, params, out, jobs);
-  builtin_report(runs, cases, maps, methods, seeds, specs, stance, params, out);
-  return finish(runs, out);
+  if (!grid.empty()) spec["params"] = grid;
+  SweepSpec parsed;
+  try {
+    parsed = parse_sweep_spec(spec, ".");
+  } catch (const io::InputError& e) {  // name the option the spec field came from
+    const std::string f = e.field();
+    const std::string option = f.rfind("methods", 0) == 0 ? "--methods" : f.rfind("params", 0) == 0 ? "--set"
+                               : f.rfind("presets", 0) == 0 ? "--preset" : f.rfind("fault_steps", 0) == 0 ? "--fault-steps"
+                               : f.rfind("maps", 0) == 0 ? (family_mode ? "--family" : "--maps") : "--" + f;
+    throw io::InputError(option, e.message().substr(f.size() + 2));
+  }
+  SweepOptions o;
+  o.out = args.get("out", "out/faults");
+  o.jobs = jobs;
+  o.resume = args.has("resume");
+  o.replace = !o.resume;  // faults has always written its folder afresh
+  o.tool = "faults";
+  o.command_line = {"hexplan", "faults"};
+  o.command_line.insert(o.command_line.end(), argv.begin(), argv.end());
+  const int code = run_sweep(parsed, o);
+  if (code != 0) return code;
+  // Every plan was saved and checked from its file as `hexplan check` does: any invalid one fails the command.
+  std::size_t invalid = 0, total = 0;
+  for (const SweepRecord& r : read_records(o.out / "records.jsonl", parsed, false)) {
+    ++total;
+    if (r.check.rfind("invalid", 0) == 0) {
+      ++invalid;
+      std::fprintf(stderr, "faults: INVALID PLAN %s: %s\n", (o.out / r.plan).string().c_str(), r.check.c_str());
+    }
+  }
+  if (invalid > 0) {
+    std::fprintf(stderr, "faults: %zu of %zu plans fail `hexplan check`\n", invalid, total);
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace hexplan::cli

@@ -42,11 +42,13 @@ struct RunContext {
   RobotGeometry robot;
   std::map<std::string, MapSpec> preloaded;  // by map key
   double hard_limit_s = 0;                   // a child still running after this is killed
+  std::filesystem::path out;                 // the sweep folder (saved plans go to out/plans)
 };
 
-RunContext make_context(const SweepSpec& spec) {
+RunContext make_context(const SweepSpec& spec, const std::filesystem::path& out) {
   RunContext c;
   c.spec = &spec;
+  c.out = out;
   c.robot = io::load_robot(spec.robot);
   for (const SweepMap& m : spec.maps)
     if (m.kind == SweepMap::Kind::Named || m.kind == SweepMap::Kind::File) c.preloaded[m.key] = m.load();
@@ -90,7 +92,15 @@ void write_all(int fd, const std::string& text) {
       }
     }
     const Plan plan = pr.plan();
-    fill_from_plan(r, plan, check_plan(plan));
+    if (ctx.spec->save_plans) {
+      // Saved, then checked as `hexplan check` would: parsed back from the file.
+      r.plan = run.plan_file(ctx.spec->presets.size() > 1, ctx.spec->combos.size() > 1);
+      const std::string text = io::plan_to_json(plan).dump(1) + "\n";
+      io::write_file_atomic(ctx.out / r.plan, text);
+      fill_from_plan(r, plan, check_plan(io::plan_from_json(io::parse_json(text, r.plan, 64))));
+    } else {
+      fill_from_plan(r, plan, check_plan(plan));
+    }
     if (!method_info(plan.method).search) r.progress.clear();
   } catch (const std::exception& e) {
     r = refused_record(index, r.id, e.what());
@@ -308,7 +318,8 @@ int run_sweep(const SweepSpec& spec, const SweepOptions& o) {
   if (under_mpi && !mpi::built_with_mpi())
     throw InputError("", "started by an MPI launcher, but this hexplan was built without MPI: every rank would run the whole "
                          "sweep. Build with -DHEXPLAN_MPI=ON (docs/sweep.md), or run without mpirun.");
-  RunContext ctx = make_context(spec);
+  RunContext ctx = make_context(spec, o.out);
+  if (spec.save_plans) std::filesystem::create_directories(o.out / "plans");
   if (under_mpi) {
     mpi::init();
     if (mpi::rank() != 0) {

@@ -297,6 +297,7 @@ void write_sweep_outputs(const SweepSpec& spec, const std::vector<SweepRecord>& 
     io::write_file_atomic(out / "sweep-summary.md", summary_md(spec, records, meta));
   } else {
     io::write_file_atomic(out / "summary.md", summary_md(spec, records, meta));
+    if (spec.report == "faults" || spec.report == "families") write_faults_report(spec, records, out);
   }
   if (ompl) write_ompl(spec, records, meta, out / "ompl");
 }

@@ -135,6 +135,7 @@ json record_to_json(const SweepRecord& r, const SweepRun& run) {
           {"iterations", r.iterations},
           {"planning_time_s", r.planning_time_s},
           {"time_per_step_ms", r.time_per_step_ms},
+          {"plan", r.plan},
           {"progress", progress}};
 }
 
@@ -171,6 +172,9 @@ SweepRecord record_from_json(const json& j, const SweepSpec& spec) {
   r.iterations = need_count(j, "iterations", what);
   r.planning_time_s = need_number(j, "planning_time_s", what);
   r.time_per_step_ms = need_number(j, "time_per_step_ms", what);
+  r.plan = need_string(j, "plan", what);
+  if (!r.plan.empty() && r.plan != spec.run(r.index).plan_file(spec.presets.size() > 1, spec.combos.size() > 1))
+    throw InputError(what, "run " + std::to_string(r.index) + "'s plan file \"" + r.plan + "\" is not the run's");
   const json& progress = need(j, "progress", what);
   if (!progress.is_array()) throw InputError(what, "field \"progress\" must be an array of [time, advance]");
   for (const json& p : progress) {
@@ -387,6 +391,14 @@ int merge_sweep_folders(const std::vector<fs::path>& dirs, const fs::path& out, 
   if (missing > 20) std::fprintf(stderr, "merge: ... %llu missing runs in all\n", static_cast<unsigned long long>(missing));
 
   fs::create_directories(out);
+  // Saved plans come along (the faults reports read them back).
+  for (const SweepRecord& r : kept)
+    if (!r.plan.empty()) {
+      const fs::path from = fs::path(origin[first_of[r.index]]) / r.plan;
+      fs::create_directories((out / r.plan).parent_path());
+      if (!fs::exists(from)) throw InputError(from.string(), "is missing: run " + std::to_string(r.index) + " records it as its plan");
+      fs::copy_file(from, out / r.plan, fs::copy_options::overwrite_existing);
+    }
   json meta = {{"format", kFolderFormat},
                {"spec", first["spec"]},
                {"spec_hash", first["spec_hash"]},

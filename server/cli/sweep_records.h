@@ -29,6 +29,7 @@ struct SweepRecord {
   double avg_step_length = 0, mean_margin = 0;  // m
   std::uint64_t nodes = 0, rollouts = 0, iterations = 0;
   double planning_time_s = 0, time_per_step_ms = 0;
+  std::string plan;  // with "save_plans": the plan's file, relative to DIR; else ""
   // (planning time s, advance m) at the start and after each committed step; search methods only.
   std::vector<std::pair<double, double>> progress;
 };
@@ -90,6 +91,10 @@ void finish_sweep_folder(const SweepSpec& spec, const SweepOptions& o, SweepFold
 // for report "bench" also `hexplan bench`'s runs.csv, summary.json, summary.md and figures.
 void write_sweep_outputs(const SweepSpec& spec, const std::vector<SweepRecord>& records, const io::json& meta,
                          const std::filesystem::path& out, bool ompl, bool figures);
+
+// `hexplan faults`' files (faults.csv/.md/.svg, or families.csv, families-summary.csv,
+// families.md) from the records of a spec with report "faults" or "families" (cli/faults.cpp).
+void write_faults_report(const SweepSpec& spec, const std::vector<SweepRecord>& records, const std::filesystem::path& out);
 
 // hexplan merge: exit code 0 when the merged folder holds every run of the spec, 1 when runs
 // are missing (they are named; the folder is written all the same).

@@ -183,6 +183,16 @@ std::string SweepRun::key() const {
 
 std::string SweepRun::id() const { return fnv1a64_hex(key()); }
 
+std::string SweepRun::plan_file(bool with_preset, bool with_params) const {
+  std::string name = map->key + "-" + method + "-" + fault.name() + "-s" + std::to_string(seed);
+  if (with_preset) name += "-" + preset;
+  if (with_params)
+    for (const std::string& set : sets) name += "-" + set;
+  for (char& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.' && c != '@' && c != '+' && c != '=') c = '_';
+  return "plans/" + name + ".json";
+}
+
 std::uint64_t SweepSpec::run_count() const {
   return static_cast<std::uint64_t>(maps.size()) * presets.size() * combos.size() * faults.size() * methods.size() *
          (seeds_from_map ? 1 : seeds.size());
@@ -224,7 +234,7 @@ PlanRequest SweepSpec::request(const SweepRun& run, const MapSpec& map, const Ro
 SweepSpec parse_sweep_spec(const json& spec, const std::filesystem::path& base_dir) {
   if (!spec.is_object()) throw InputError("", "a sweep spec must be a JSON object");
   check_keys(spec, {"name", "maps", "methods", "seeds", "faults", "fault_steps", "presets", "params", "robot",
-                    "run_time_limit_s", "report", "description"},
+                    "run_time_limit_s", "report", "description", "save_plans"},
              "");
   SweepSpec s;
   s.source = spec;
@@ -326,13 +336,13 @@ SweepSpec parse_sweep_spec(const json& spec, const std::filesystem::path& base_d
   }
 
   // Fault cases: named sets expand at each fault step; "L3@5" gives its own step.
-  std::vector<std::uint64_t> steps = {0};
+  std::vector<std::uint64_t>& steps = s.fault_steps;
   if (spec.contains("fault_steps")) {
     steps = parse_seed_list(spec["fault_steps"], "fault_steps");
     if (steps.back() > 10000) throw InputError("fault_steps", "steps must be at most 10000");
   }
-  const std::vector<std::string> fault_items =
-      spec.contains("faults") ? string_list(spec["faults"], "faults") : std::vector<std::string>{"none"};
+  s.fault_items = spec.contains("faults") ? string_list(spec["faults"], "faults") : std::vector<std::string>{"none"};
+  const std::vector<std::string>& fault_items = s.fault_items;
   const auto add_fault = [&](const SweepFault& f) {
     for (const SweepFault& g : s.faults)
       if (g.legs == f.legs && g.step == f.step) return;
@@ -424,14 +434,32 @@ SweepSpec parse_sweep_spec(const json& spec, const std::filesystem::path& base_d
       throw InputError("run_time_limit_s", "must be a number of seconds in [0.001, 86400]");
     s.run_time_limit_s = v.get<double>();
   }
+  if (spec.contains("save_plans")) {
+    if (!spec["save_plans"].is_boolean()) throw InputError("save_plans", "must be true or false");
+    s.save_plans = spec["save_plans"].get<bool>();
+  }
   if (spec.contains("report")) {
-    if (!spec["report"].is_string() || (spec["report"] != "bench" && spec["report"] != "none"))
-      throw InputError("report", "must be \"bench\" (also write `hexplan bench`'s files) or \"none\"");
-    s.report = spec["report"] == "bench" ? "bench" : "";
-    if (s.report == "bench")
+    const json& r = spec["report"];
+    if (!r.is_string() || (r != "bench" && r != "faults" && r != "families" && r != "none"))
+      throw InputError("report", "must be \"bench\", \"faults\", \"families\" (also write that command's files) or \"none\"");
+    s.report = r == "none" ? "" : r.get<std::string>();
+    const auto every_map = [&](SweepMap::Kind a, SweepMap::Kind b, const char* what) {
       for (const SweepMap& m : s.maps)
-        if (m.kind != SweepMap::Kind::Random)
-          throw InputError("report", "\"bench\" needs random fields only ({\"random\": DENSITY, ...}); map \"" + m.key + "\" is not one");
+        if (m.kind != a && m.kind != b)
+          throw InputError("report", "\"" + s.report + "\" needs " + what + " only; map \"" + m.key + "\" is not one");
+    };
+    if (s.report == "bench") every_map(SweepMap::Kind::Random, SweepMap::Kind::Random, "random fields ({\"random\": DENSITY, ...})");
+    if (s.report == "faults") every_map(SweepMap::Kind::Named, SweepMap::Kind::File, "built-in maps or map files");
+    if (s.report == "families") every_map(SweepMap::Kind::Family, SweepMap::Kind::Family, "terrain families");
+    if (s.report == "faults" || s.report == "families") {
+      if (s.presets.size() != 1 || s.combos.size() != 1)
+        throw InputError("report", "\"" + s.report + "\" tabulates one preset and one parameter set: the spec has " +
+                                       std::to_string(s.presets.size()) + " presets and " + std::to_string(s.combos.size()) + " combinations");
+      if (!s.save_plans) throw InputError("report", "\"" + s.report + "\" reads the plans back: it needs \"save_plans\": true");
+      if (s.seeds_from_map) throw InputError("report", "\"" + s.report + "\" needs planner seeds, not \"seeds\": \"map\"");
+    }
+    if (s.report == "families" && (s.faults.empty() || s.faults[0].legs != 0))
+      throw InputError("report", "\"families\" compares with the healthy robot: \"faults\" must list \"none\" first");
   }
 
   // The product, with overflow checked before it is formed.

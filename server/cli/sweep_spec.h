@@ -51,6 +51,9 @@ struct SweepRun {
   std::string params_text() const;  // "n_samp=500 c=1", "" without a grid
   std::string key() const;          // what the run is, in words: hashed into its id
   std::string id() const;           // 16 hex digits: fnv1a64_hex(key())
+  // DIR/plans/'s file of the run: "<map>-<method>-<faults>-s<seed>[-<preset>][-<params>].json"
+  // (the preset and parameters when the spec has several).
+  std::string plan_file(bool with_preset, bool with_params) const;
 };
 
 struct SweepSpec {
@@ -67,7 +70,13 @@ struct SweepSpec {
   std::vector<std::vector<std::string>> combos;  // parameter combinations; one empty one without a grid
   std::string robot = "elspider";
   double run_time_limit_s = 600;  // s, a run's time limit; the run is killed 5 s after it
-  std::string report;             // "", or "bench": also write `hexplan bench`'s files
+  // "", "bench" (also write `hexplan bench`'s files), "faults" or "families" (`hexplan
+  // faults`' files for built-in maps or for terrain families).
+  std::string report;
+  std::vector<std::uint64_t> fault_steps = {0};  // the steps the named fault sets strike at
+  std::vector<std::string> fault_items;          // "faults" as the spec lists it
+  // Save each run's plan in DIR/plans/ and check it from the saved file, as `hexplan check` does.
+  bool save_plans = false;
 
   std::uint64_t run_count() const;
   SweepRun run(std::uint64_t index) const;

@@ -337,6 +337,33 @@ TEST(SweepCommand, ASlurmArrayTaskRunsItsShard) {
   EXPECT_NE(step.out.find("shards need a contiguous array"), std::string::npos) << step.out;
 }
 
+TEST(SweepCommand, TheSlurmArrayScriptsTasksMergeToTheOneMachineOutcomes) {
+  // scripts/slurm/sweep.sbatch as Slurm runs it: once per task of --array=0-2, with the
+  // array's variables set; each task its own folder; then the merge scripts/slurm/submit queues.
+  const fs::path& whole = reference_folder();
+  TempDir dir;
+  const fs::path spec = write_spec(dir.path, "small.json", kSmallSpec);
+  const std::string script = std::string(HEXPLAN_SOURCE_ROOT) + "/scripts/slurm/sweep.sbatch";
+  for (int task = 0; task < 3; ++task) {
+    const Result r = sh("HEXPLAN=" + kBin + " SLURM_CPUS_PER_TASK=1 SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_MAX=2 "
+                        "SLURM_ARRAY_TASK_COUNT=3 SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " " + script + " " +
+                        spec.string() + " " + (dir.path / "root").string());
+    ASSERT_EQ(r.code, 0) << r.out;
+  }
+  // Task 0 again, as a requeued task: --resume finds its shard complete and runs nothing.
+  const Result again = sh("HEXPLAN=" + kBin + " SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_MAX=2 SLURM_ARRAY_TASK_COUNT=3 "
+                          "SLURM_ARRAY_TASK_ID=0 " + script + " " + spec.string() + " " + (dir.path / "root").string());
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("0/0 runs (6 already recorded)"), std::string::npos) << again.out;
+  const Result m = sh(kBin + " merge " + (dir.path / "root").string() + "/shard-* --out " + (dir.path / "merged").string());
+  ASSERT_EQ(m.code, 0) << m.out;
+  EXPECT_EQ(io::read_file(dir.path / "merged" / "outcomes.csv"), io::read_file(whole / "outcomes.csv"));
+  // Outside an array the script says what it is for.
+  const Result bare = sh(script + " " + spec.string() + " " + (dir.path / "root").string());
+  EXPECT_NE(bare.code, 0);
+  EXPECT_NE(bare.out.find("one task of a job array"), std::string::npos) << bare.out;
+}
+
 TEST(SweepCommand, OmplLogsLoadIntoOmplsOwnDatabase) {
   const fs::path& whole = reference_folder();
   TempDir dir;
