@@ -50,26 +50,8 @@ int bench_command(const Argv& argv) {
   SweepFault fault;
   fault.legs = broken;
   spec["faults"] = {fault.name()};
-  io::json grid = io::json::object();
-  for (const std::string& item : args.all("set")) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos) throw io::InputError("--set", "expects name=value, got \"" + item + "\"");
-    char* num_end = nullptr;
-    const std::string text = item.substr(eq + 1);
-    const double v = std::strtod(text.c_str(), &num_end);
-    if (text.empty() || *num_end != '\0') throw io::InputError("--set " + item.substr(0, eq), "must be a finite number, got \"" + text + "\"");
-    grid[item.substr(0, eq)] = v;  // the last of a name wins, as `plan --set` does
-  }
-  if (!grid.empty()) spec["params"] = grid;
-  SweepSpec parsed;
-  try {
-    parsed = parse_sweep_spec(spec, ".");
-  } catch (const io::InputError& e) {  // name the option the spec field came from
-    const std::string f = e.field();
-    const std::string option = f.rfind("methods", 0) == 0 ? "--methods" : f.rfind("params", 0) == 0 ? "--set"
-                               : f.rfind("presets", 0) == 0 ? "--preset" : "--" + f;
-    throw io::InputError(option, e.message().substr(f.size() + 2));
-  }
+  const SweepSpec parsed =
+      parse_command_spec(spec, args.all("set"), {{"methods", "--methods"}, {"params", "--set"}, {"presets", "--preset"}});
   SweepOptions o;
   o.out = args.get("out", "out");
   o.jobs = jobs;

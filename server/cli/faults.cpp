@@ -561,27 +561,9 @@ int faults_command(const Argv& argv) {
   } else {
     for (const std::string& m : split_list(args.get("maps", "flat,segmented,hole,trenches,bricks"))) spec["maps"].push_back(m);
   }
-  io::json grid = io::json::object();
-  for (const std::string& item : args.all("set")) {
-    const auto eq = item.find('=');
-    if (eq == std::string::npos) throw io::InputError("--set", "expects name=value, got \"" + item + "\"");
-    const std::string text = item.substr(eq + 1);
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0') throw io::InputError("--set " + item.substr(0, eq), "must be a finite number, got \"" + text + "\"");
-    grid[item.substr(0, eq)] = v;  // the last of a name wins, as `plan --set` does
-  }
-  if (!grid.empty()) spec["params"] = grid;
-  SweepSpec parsed;
-  try {
-    parsed = parse_sweep_spec(spec, ".");
-  } catch (const io::InputError& e) {  // name the option the spec field came from
-    const std::string f = e.field();
-    const std::string option = f.rfind("methods", 0) == 0 ? "--methods" : f.rfind("params", 0) == 0 ? "--set"
-                               : f.rfind("presets", 0) == 0 ? "--preset" : f.rfind("fault_steps", 0) == 0 ? "--fault-steps"
-                               : f.rfind("maps", 0) == 0 ? (family_mode ? "--family" : "--maps") : "--" + f;
-    throw io::InputError(option, e.message().substr(f.size() + 2));
-  }
+  const SweepSpec parsed = parse_command_spec(spec, args.all("set"),
+                                              {{"methods", "--methods"}, {"params", "--set"}, {"presets", "--preset"},
+                                               {"fault_steps", "--fault-steps"}, {"maps", family_mode ? "--family" : "--maps"}});
   SweepOptions o;
   o.out = args.get("out", "out/faults");
   o.jobs = jobs;

@@ -274,8 +274,8 @@ SweepSpec parse_sweep_spec(const json& spec, const std::filesystem::path& base_d
         MapSpec loaded;
         try {
           loaded = io::load_map(sm.source);
-        } catch (const InputError& e) {
-          throw InputError(field, e.message());
+        } catch (const InputError& e) {  // apply_sets names its option ("--set"): name the spec field instead
+          throw InputError(field, e.field().empty() ? e.message() : e.message().substr(e.field().size() + 2));
         }
         sm.key = loaded.name.empty() ? p.stem().string() : loaded.name;
       } else {
@@ -410,8 +410,8 @@ SweepSpec parse_sweep_spec(const json& spec, const std::filesystem::path& base_d
         Params p = io::preset_from_text(preset);
         for (double v : values) try {
           apply_sets(p, {it.key() + "=" + format_value(v)});
-        } catch (const InputError& e) {
-          throw InputError(field, e.message());
+        } catch (const InputError& e) {  // apply_sets names its option ("--set"): name the spec field instead
+          throw InputError(field, e.field().empty() ? e.message() : e.message().substr(e.field().size() + 2));
         }
       }
     }
@@ -473,6 +473,34 @@ SweepSpec parse_sweep_spec(const json& spec, const std::filesystem::path& base_d
     total *= n;
   }
   return s;
+}
+
+SweepSpec parse_command_spec(json spec, const std::vector<std::string>& sets,
+                             const std::vector<std::pair<std::string, std::string>>& options) {
+  json grid = json::object();
+  for (const std::string& item : sets) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) throw InputError("--set", "expects name=value, got \"" + item + "\"");
+    const std::string text = item.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(v))
+      throw InputError("--set " + item.substr(0, eq), "must be a finite number, got \"" + text + "\"");
+    grid[item.substr(0, eq)] = v;
+  }
+  if (!grid.empty()) spec["params"] = grid;
+  try {
+    return parse_sweep_spec(spec, ".");
+  } catch (const InputError& e) {
+    const std::string& f = e.field();
+    std::string option = "--" + f;
+    for (const auto& [field, name] : options)
+      if (f.rfind(field, 0) == 0) {
+        option = name;
+        break;
+      }
+    throw InputError(option, f.empty() ? e.message() : e.message().substr(f.size() + 2));
+  }
 }
 
 SweepSpec load_sweep_spec(const std::filesystem::path& file) {

@@ -90,6 +90,13 @@ struct SweepSpec {
 SweepSpec parse_sweep_spec(const io::json& spec, const std::filesystem::path& base_dir);
 SweepSpec load_sweep_spec(const std::filesystem::path& file);
 
+// The spec of a command that is a named spec (bench, faults): `--set name=value` items become
+// the parameter grid (one value each; the last of a name wins, as `plan --set` does), and an
+// error in a spec field is reported under the option it came from (`options`: spec field ->
+// option, matched by prefix; an unlisted field becomes "--<field>").
+SweepSpec parse_command_spec(io::json spec, const std::vector<std::string>& sets,
+                             const std::vector<std::pair<std::string, std::string>>& options);
+
 // FNV-1a 64 of the text, mixed by splitmix64's finaliser, as 16 hex digits.
 std::string fnv1a64_hex(const std::string& text);
 
