@@ -1,7 +1,7 @@
 # The application around the planner: JSON codecs and files (io/), the command line (cli/),
 # the off-screen renderer (render/) and the HTTP server (http/).
 add_library(hexplan_io STATIC io/codec_util.cpp io/map_codec.cpp io/robot_codec.cpp io/params_codec.cpp io/fault_codec.cpp
-  io/plan_codec.cpp io/tree_codec.cpp io/files.cpp)
+  io/plan_codec.cpp io/tree_codec.cpp io/files.cpp io/run_request.cpp)
 target_include_directories(hexplan_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(hexplan_io PRIVATE
   HEXPLAN_SOURCE_ROOT="${HEXPLAN_SOURCE_ROOT}"

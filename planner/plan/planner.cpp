@@ -197,6 +197,7 @@ RunProgress PlanRun::progress() const {
   p.iterations = run.iterations();
   p.nodes = run.nodes_created();
   p.tree_size = run.tree().size();
+  p.tree_bytes = run.tree().bytes();
   for (std::size_t i = 0; i < run.tree().size(); ++i)
     p.frontier = std::max(p.frontier, run.tree()[static_cast<std::uint32_t>(i)].reach);
   return p;
@@ -232,6 +233,10 @@ Plan PlanRun::plan() const {
   r.rollouts = run.rollouts();
   r.iterations = run.iterations();
   return plan;
+}
+
+void PlanRun::release_search_memory() {
+  if (finished()) impl_->run->release_untried();
 }
 
 std::vector<TreeNodeRecord> PlanRun::tree_records() const {

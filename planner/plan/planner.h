@@ -38,6 +38,10 @@ struct RunProgress {
   std::uint64_t iterations = 0;
   std::uint64_t nodes = 0;       // nodes created so far
   std::uint64_t tree_size = 0;   // nodes in the current tree arena
+  // Bytes the search tree holds on the heap (Tree::bytes(): the node arena's capacity and
+  // the untried successors of partly expanded nodes); 0 for the gaits. The process's RSS
+  // for a tree is a little above this (allocator overhead; docs/api.md "Large reads and memory").
+  std::uint64_t tree_bytes = 0;
   int steps = 0;                 // committed transitions
   double advance = 0;            // m, of the last committed state
   double frontier = 0;           // m, farthest advance known to the search
@@ -72,6 +76,10 @@ public:
   const std::vector<HexState>& committed() const;
   // The search tree (empty for the gaits).
   std::vector<TreeNodeRecord> tree_records() const;
+  // Once finished: frees what only further search needs (the tree's untried successors and
+  // spare arena), so a kept tree costs ~128 bytes a node; reads are unchanged. A no-op
+  // while the run has not finished.
+  void release_search_memory();
   StateRecord record(const HexState& s) const;
   // The current search root (Sliding: the sliding root; standard: this search's root), or
   // kNoNode for the gaits.

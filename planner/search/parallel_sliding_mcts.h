@@ -35,6 +35,10 @@ public:
   // The first worker's tree stands for the search (progress, tree export).
   const Tree<State>& tree() const override { return workers_.front()->tree(); }
   std::uint32_t root() const override { return workers_.front()->root(); }
+  void release_untried() override {
+    for (auto& w : workers_) w->release_untried();
+    Base::release_untried();
+  }
   void iterate() override {
     if (this->finished()) return;
     const Params& prm = this->params_;

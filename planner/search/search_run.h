@@ -61,6 +61,8 @@ public:
   const std::string& reason() const { return stop_.message; }
   const std::vector<State>& committed() const { return committed_; }
   virtual const Tree<State>& tree() const { return tree_; }
+  // A finished run's trees keep only what reads need (Tree::release_untried).
+  virtual void release_untried() { tree_.release_untried(); }
   // The current search root; kNoNode for a run without a search tree (the gaits).
   virtual std::uint32_t root() const { return root_; }
   // The tree node of the last committed state (kNoNode when it is not in the tree).

@@ -108,6 +108,17 @@ public:
     return {p.rbegin(), p.rend()};
   }
 
+  // Drops every node's untried successors and the arena's spare capacity, for a tree that
+  // will not be searched again (an ended run keeps its tree for reading only): a node then
+  // costs sizeof(Node) bytes, where a growing tree's untried successors cost ~5x that
+  // (docs/api.md "Large reads and memory"). Node fields are unchanged, except `pending`.
+  void release_untried() {
+    for (Node& n : nodes_) n.pending = -1;
+    std::vector<std::vector<State>>().swap(pool_);
+    std::vector<std::int32_t>().swap(free_);
+    nodes_.shrink_to_fit();
+  }
+
   // Bytes of memory held (arena capacity and pending pool).
   std::size_t bytes() const {
     std::size_t b = nodes_.capacity() * sizeof(Node) + pool_.capacity() * sizeof(std::vector<State>);

@@ -2,6 +2,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "io/files.h"
+#include "io/run_request.h"
 #include "plan/planner.h"
 #include "plan/validate.h"
 #include "terrain/families.h"
@@ -34,6 +35,49 @@ std::string summary(const Plan& p) {
   return buf;
 }
 
+// A command-line value as JSON: a number when it reads as one, else the text (so that the
+// request builder judges it, with the message the API gives for the same value).
+io::json value_json(const std::string& text) {
+  if (!text.empty() && text.find_first_not_of("0123456789+-.eE") == std::string::npos) {
+    io::json j = io::json::parse(text, nullptr, false);
+    if (j.is_number()) return j;
+  }
+  return text;
+}
+
+// `hexplan plan`'s options as a POST /api/runs body (without the map, loaded apart).
+io::json plan_request_body(const Args& args) {
+  io::json body = io::json::object();
+  body["method"] = args.get("method");
+  if (args.has("seed")) body["seed"] = value_json(args.get("seed"));
+  // --broken 2,5 -> "broken_legs": [2, 5]; --fault 3@12 -> "faults": [{"leg": 3, "step": 12}]
+  // (a fault without @STEP strikes at step 0).
+  if (args.has("broken")) {
+    io::json legs = io::json::array();
+    for (const std::string& item : split_list(args.get("broken"))) legs.push_back(value_json(item));
+    body["broken_legs"] = legs;
+  }
+  if (args.has("fault")) {
+    io::json faults = io::json::array();
+    for (const std::string& item : args.all("fault")) {
+      const auto at = item.find('@');
+      faults.push_back({{"leg", value_json(item.substr(0, at))},
+                        {"step", at == std::string::npos ? io::json(0) : value_json(item.substr(at + 1))}});
+    }
+    body["faults"] = faults;
+  }
+  // --preset P --set name=value... -> "params": {"preset": P, "name": value, ...}
+  io::json params = io::json::object();
+  if (args.has("preset")) params["preset"] = args.get("preset");
+  for (const std::string& item : args.all("set")) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0) throw io::InputError("--set", "expects name=value, got \"" + item + "\"");
+    params[item.substr(0, eq)] = value_json(item.substr(eq + 1));
+  }
+  if (!params.empty()) body["params"] = params;
+  return body;
+}
+
 }  // namespace
 
 int plan_command(const Argv& argv) {
@@ -41,18 +85,13 @@ int plan_command(const Argv& argv) {
   if (!args.positionals().empty()) throw io::InputError(args.positionals()[0], "unexpected argument");
   if (!args.has("map")) throw io::InputError("--map", "is required (a built-in map name or a path)");
   if (!args.has("method")) throw io::InputError("--method", "is required (see `hexplan methods`)");
-  PlanRequest rq;
-  const auto method = method_from_name(args.get("method"));
-  if (!method) throw io::InputError("--method", "unknown method \"" + args.get("method") + "\" (see `hexplan methods`)");
-  rq.method = *method;
-  rq.map = io::load_map(args.get("map"));
-  rq.robot = io::load_robot(args.get("robot", "elspider"));
-  rq.seed = args.get_seed("seed", 1);
-  rq.broken = io::broken_from_text(args.get("broken"));
-  rq.faults = io::faults_from_text(args.all("fault"), "--fault", FaultSchedule::from_mask(rq.broken));
-  rq.broken = rq.faults.at(0);  // the legs broken at the start, also in rq.faults
-  rq.params = io::preset_from_text(args.get("preset", kDefaultPreset));
-  apply_sets(rq.params, args.all("set"));
+  // The options become the API's request body, built by the one request builder
+  // (io/run_request.h): the same request plans the same, or fails with the same message
+  // (naming the API's field), here and in POST /api/runs.
+  const PlanRequest rq = io::build_run_request(
+                             plan_request_body(args), [&] { return io::load_map(args.get("map")); }, {},
+                             args.get("robot", "elspider"))
+                             .request;
   PlanRun run(rq);
   run.run_to_end();
   const Plan plan = run.plan();

@@ -2,6 +2,7 @@
 // SIGTERM, then stops within 2 s (streams end, runs are cancelled).
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "http/memory.h"
 #include "http/server.h"
 
 #include <pthread.h>
@@ -29,6 +30,9 @@ std::string serve_details() {
 }
 
 int serve_command(const Argv& argv) {
+  // Before any thread starts: few malloc arenas and large blocks mapped on their own, so
+  // the memory of big reads and ended runs goes back to the system (http/memory.h).
+  http::configure_allocator();
   const Args args(argv, {"host", "port", "maps-dir"});
   if (!args.positionals().empty()) throw io::InputError(args.positionals()[0], "unexpected argument");
   http::ServerConfig config;

@@ -6,6 +6,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(hexplan_http STATIC
   connection.cpp
+  connection_loop.cpp
   errors.cpp
   validation.cpp
   map_store.cpp
@@ -16,6 +17,7 @@ add_library(hexplan_http STATIC
   run_manager.cpp
   run_store.cpp
   big_reads.cpp
+  memory.cpp
   event_stream.cpp
   routes_meta.cpp
   routes_runs.cpp

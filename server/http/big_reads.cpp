@@ -56,7 +56,7 @@ ApiError busy_error(httplib::Response& res, const std::string& what, const Limit
   res.set_header("Retry-After", "2");
   return ApiError(503, "busy",
                   what + ": the server is already serving as many large reads as it allows (" +
-                      std::to_string(limits.big_read_bytes >> 20) + " MiB of search trees at once); retry shortly");
+                      std::to_string(limits.big_read_bytes >> 20) + " MiB of trees and pictures at once); retry shortly");
 }
 
 bool TreeColumnsWriter::next(std::string& out) {

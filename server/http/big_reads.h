@@ -4,14 +4,20 @@
 //  - each copies the tree's compact records (sizeof(TreeNodeRecord) = 64 bytes a node)
 //    under the plan lock and then writes its JSON in pieces of at most kPieceBytes, never
 //    as one document (the old way took ~4x the JSON size per read);
-//  - the records held by all such reads together are counted against
+//  - the bytes held by all such reads together are counted against
 //    Limits::big_read_bytes: a read that would pass it is refused at once with 503
-//    `busy` and `Retry-After: 2` (docs/api.md "Limits" has the resulting RSS bound);
+//    `busy` and `Retry-After: 2` (docs/api.md "Limits" has the resulting RSS bound). A
+//    tree read counts tree_read_bytes(); a picture counts picture_bytes() (memory.h: its
+//    tree's shapes and its frame buffers, measured), and one that alone would pass
+//    Limits::max_picture_bytes is refused with 422;
+//  - once a read of at least kTrimBytes ends, the freed memory goes back to the operating
+//    system (return_free_memory), so the RSS falls back when the reads are over;
 //  - pictures also take one of Limits::max_renders slots (the renderer has one GL
 //    context): past them, 503 at once, so no worker thread queues on the renderer and
 //    /api/health never waits behind it.
 #include "http/errors.h"
 #include "http/limits.h"
+#include "http/memory.h"
 #include "plan/plan.h"
 
 #include <atomic>
@@ -21,6 +27,7 @@
 namespace hexplan::http {
 
 constexpr std::size_t kPieceBytes = 256u << 10;  // one write of a streamed tree, bytes
+constexpr std::size_t kTrimBytes = 1u << 20;     // reads this large trim the heap as they end, bytes
 
 class ReadBudget {
 public:
@@ -29,7 +36,11 @@ public:
   class Ticket {
   public:
     Ticket(ReadBudget& b, std::size_t bytes) : budget_(b), bytes_(bytes) {}
-    ~Ticket() { budget_.used_ -= bytes_; }
+    // Gives the bytes back; a large read then returns the memory it freed to the system.
+    ~Ticket() {
+      budget_.used_ -= bytes_;
+      if (bytes_ >= kTrimBytes) return_free_memory();
+    }
     Ticket(const Ticket&) = delete;
     Ticket& operator=(const Ticket&) = delete;
     // The read turned out bigger than estimated: count the real size (may pass the cap).
@@ -66,6 +77,9 @@ class TreeColumnsWriter {
 public:
   explicit TreeColumnsWriter(std::shared_ptr<const std::vector<TreeNodeRecord>> nodes) : nodes_(std::move(nodes)) {}
   bool next(std::string& out);
+  // Lets go of the records once next() has returned false (before the read's ticket goes,
+  // so that the memory it returns includes them).
+  void release() { nodes_.reset(); }
 
 private:
   std::shared_ptr<const std::vector<TreeNodeRecord>> nodes_;

@@ -21,8 +21,16 @@ struct Limits {
   std::size_t linger_bytes = 16u << 20;
   std::chrono::milliseconds linger_time{2000};
   int listen_backlog = 128;               // pending connections the kernel queues
-  int max_threads = 48;                   // HTTP worker threads: streams + API + idle keep-alive
+  int max_threads = 48;                   // HTTP worker threads: streams + API requests
   int max_streams = 28;                   // open SSE streams; the next one gets 503 at once
+  // Connections. One event loop reads every request's head and body; a worker sees a
+  // connection only once its request is complete (connection_loop.h), so idle and slow
+  // clients hold no thread. Open connections at most: past it a new one closes a lingering
+  // one, else the one idle the longest, else the request that began the earliest. Also at
+  // most the descriptor limit (RLIMIT_NOFILE, raised to its hard limit at start) less 256.
+  std::size_t max_connections = 2048;
+  std::chrono::milliseconds keep_alive_timeout{2000};  // an idle keep-alive connection is closed
+  std::chrono::milliseconds read_timeout{2000};  // a request with no new byte this long is closed
   // Runs
   int max_active_runs = 4;           // runs not finished (running, paused, step mode); 5th: 429
   int max_finished_runs = 32;        // finished runs kept (oldest dropped first)
@@ -36,9 +44,37 @@ struct Limits {
   int max_run_threads = 1;
   int max_step_iterations = 10000;   // per POST /step
   std::uint64_t retained_tree_nodes = 4000000;  // tree nodes kept over all finished runs
-  // Search-tree records held by reads in progress (snapshots, ?tree=1, tree pictures) at
-  // once, 64 bytes a node: past it a read is 503 busy (see big_reads.h).
+  // Memory (docs/api.md "Large reads and memory"; server/http/memory.h). Costs are RSS as
+  // measured with scripts/mem-probe and /proc/self/status, rounded up; the bounds below are
+  // expressed in them, so the server's memory is bounded by the documented sum.
+  //  - A node of a search still running: its TreeNode (128 B) plus its share of the untried
+  //    successors of partly expanded nodes (measured 850-1100 B a node: Sliding-MCTS on
+  //    random-300 and bricks, Standard MCTS on random-300; Tree::bytes(), reported as
+  //    RunProgress::tree_bytes, agrees with the RSS to within 10%).
+  std::size_t live_tree_node_bytes = 1280;
+  //  - A node of an ended run's kept tree: the untried successors are dropped when a run
+  //    ends (PlanRun::release_search_memory), leaving the TreeNode (measured 180 B).
+  std::size_t kept_tree_node_bytes = 192;
+  //  - The search trees of active runs, counted as params.max_nodes x live_tree_node_bytes
+  //    each when the run is created (gaits count 0): a run that would pass it gets 429. The
+  //    default fits max_active_runs runs at the default max_nodes (4 x 1,000,000 nodes).
+  std::uint64_t live_tree_bytes = std::uint64_t{5} << 30;
+  // Bytes held by reads in progress (snapshots, ?tree=1, pictures) at once: a read that
+  // would pass it is 503 busy (big_reads.h), a read alone is always served. A snapshot or
+  // ?tree=1 holds 64 B a node (the records) plus two 256 KiB pieces; a picture holds
+  // picture_bytes() (memory.h): for view=tree, 64 B + picture_node_bytes +
+  // picture_node_bytes_per_scale x scale a node (scale = sqrt(w h / (1280 x 800)) in
+  // [0.5, 4]; measured 1.05 KiB at 512x512, 1.8 KiB at 2048x2048, 2.6 KiB at 4096x4096),
+  // and for every view picture_pixel_bytes a pixel (multisampled up to 2048x2048; measured
+  // about 60 B) or picture_large_pixel_bytes above (measured about 25 B).
   std::size_t big_read_bytes = 512u << 20;
+  std::size_t picture_node_bytes = 1024;
+  std::size_t picture_node_bytes_per_scale = 512;
+  std::size_t picture_pixel_bytes = 72;
+  std::size_t picture_large_pixel_bytes = 32;
+  // A picture whose picture_bytes() pass this is refused with 422 (a smaller size, or a
+  // smaller tree, fits): so one picture alone never holds more.
+  std::size_t max_picture_bytes = std::size_t{1} << 30;
   int max_renders = 2;  // pictures rendered at once; the next is 503 busy at once
   // Events
   std::chrono::milliseconds batch_interval{50};  // SSE batches are flushed this often

@@ -121,6 +121,7 @@ void add_run_routes(Context& ctx) {
       if (*stage == 1 && writer->next(piece)) return sink.write(piece.data(), piece.size());
       if (*stage == 1) {
         *stage = 2;
+        writer->release();  // the records first: the ticket's end returns their memory
         held->reset();
         if (!sink.write("}", 1)) return false;
       }
@@ -199,8 +200,19 @@ void add_run_routes(Context& ctx) {
                                       " pictures; retry shortly");
     }
     const RenderSlot slot{ctx.renders};
-    auto ticket = ctx.reads.try_acquire(tree_read_bytes(saved ? 0 : run->tree_size()) +
-                                        static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 16);
+    // Only the tree view draws (and copies) the tree. What the picture will hold, measured
+    // (memory.h), is counted against the read budget; one that alone passes
+    // max_picture_bytes is refused, so a picture never holds more than that.
+    const bool draws_tree = view == render::View::Tree && !saved;
+    const std::uint64_t tree_nodes = draws_tree ? run->tree_size() : 0;
+    const std::size_t bytes = picture_bytes(ctx.limits, tree_nodes, w, h);
+    if (bytes > ctx.limits.max_picture_bytes)
+      throw unprocessable("w", "a " + std::to_string(w) + "x" + std::to_string(h) + " picture" +
+                                   (draws_tree ? " of this " + std::to_string(tree_nodes) + "-node tree" : std::string()) +
+                                   " needs about " + std::to_string(bytes >> 20) + " MiB to draw; the server draws at most " +
+                                   std::to_string(ctx.limits.max_picture_bytes >> 20) +
+                                   " MiB at once (ask for a smaller picture)");
+    auto ticket = ctx.reads.try_acquire(bytes);
     if (!ticket) throw busy_error(res, "a picture of run " + id, ctx.limits);
     if (ctx.limits.test_hook) ctx.limits.test_hook(id, "render");  // the render slot is held
     Plan plan;
@@ -208,7 +220,7 @@ void add_run_routes(Context& ctx) {
     if (saved) {
       if (!(*saved)["plan"].is_object()) throw conflict("run " + id + " has no plan (it failed)");
       plan = io::plan_from_json((*saved)["plan"]);  // the tree is not kept on disk
-    } else if (!run->final_plan(plan, &tree)) {
+    } else if (!run->final_plan(plan, draws_tree ? &tree : nullptr)) {
       throw conflict("run " + id + " has no finished plan yet");
     }
     const int last = static_cast<int>(plan.states.size()) - 1;

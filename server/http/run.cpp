@@ -1,5 +1,7 @@
 #include "http/run.h"
 
+#include "http/memory.h"
+
 #include <cstdio>
 
 namespace hexplan::http {
@@ -88,6 +90,11 @@ std::uint64_t Run::retained_nodes() const {
   return retained_;
 }
 
+std::uint64_t Run::reserved_tree_bytes() const {
+  if (!method_info(method_).search || ended()) return 0;
+  return live_tree_bytes(limits_, static_cast<std::uint64_t>(params_.max_nodes));
+}
+
 // ---- iterating (plan lock held) ----
 
 bool Run::iterate_locked(bool verbose) {
@@ -128,6 +135,10 @@ void Run::end_locked() {
     r.reason = stop_message(r.stop, {0, 0, r.reason});
   }
   final_root_ = run_->search_root() == kNoNode ? json(nullptr) : json(run_->search_root());
+  // The tree is only read from now on: drop what further search would need (its untried
+  // successors, ~85% of a live tree's bytes). The thread that ended the run returns the
+  // freed memory to the system once it holds no lock (worker_loop, step).
+  run_->release_search_memory();
   auto plan_json = std::make_shared<const json>(io::plan_to_json(final_plan_));
   const json result = io::result_to_json(final_plan_.result);
   const RunStatus status = final_plan_.result.status == PlanStatus::Cancelled ? RunStatus::Cancelled : RunStatus::Finished;
@@ -190,6 +201,9 @@ void Run::worker_loop() {
     worker_running_ = false;
   }
   state_cv_.notify_all();
+  // The worker ends with its run (ended, or stopped for a server stop): what the search
+  // freed goes back to the system (no lock held here).
+  return_free_memory();
 }
 
 void Run::worker_body() {
@@ -351,12 +365,15 @@ json Run::step(int n) {
     }
   }
   json out;
+  bool ended_now = false;
   {
     std::lock_guard<std::mutex> sl(state_mu_);
     stepping_ = false;
+    ended_now = status_ != RunStatus::Running && status_ != RunStatus::Paused;
     out = {{"id", id_}, {"status", run_status_name(status_)}, {"iterations_done", done}, {"progress", progress_}};
   }
   state_cv_.notify_all();
+  if (ended_now) return_free_memory();  // as worker_loop: the step that ended the run
   return out;
 }
 

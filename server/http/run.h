@@ -82,6 +82,10 @@ public:
   Clock::time_point ended_at() const;
   Clock::time_point last_touched() const;
   std::uint64_t retained_nodes() const;  // tree nodes held (0 once released)
+  // While the run searches: the bytes its tree may grow to (params.max_nodes x
+  // Limits::live_tree_node_bytes; 0 for a gait and once ended), counted against
+  // Limits::live_tree_bytes by the run manager.
+  std::uint64_t reserved_tree_bytes() const;
   void release_tree();                   // an ended run drops its PlanRun, keeping the plan
   void touch();                          // a client looked at or drove the run
   // Open event streams on this run (a watched run is never "abandoned").

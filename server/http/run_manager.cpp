@@ -1,5 +1,7 @@
 #include "http/run_manager.h"
 
+#include "http/memory.h"
+
 #include <sys/random.h>
 
 #include <cerrno>
@@ -30,18 +32,38 @@ std::string random_run_id() {
 std::shared_ptr<Run> RunManager::create(RunSpec spec) {
   std::uint64_t number = 0;
   std::string id;
+  std::vector<std::shared_ptr<Run>> dropped;  // freed (and the memory returned) outside the lock
+  const std::uint64_t reservation =
+      method_info(spec.request.method).search
+          ? live_tree_bytes(limits_, static_cast<std::uint64_t>(spec.request.params.max_nodes))
+          : 0;
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (shut_down_) throw ApiError(503, "unavailable", "the server is stopping");
-    housekeeping_locked();
+    housekeeping_locked(dropped);
     int active = creating_;
-    for (const auto& [n, run] : runs_) active += run->ended() ? 0 : 1;
+    std::uint64_t reserved = creating_bytes_;
+    for (const auto& [n, run] : runs_) {
+      active += run->ended() ? 0 : 1;
+      reserved += run->reserved_tree_bytes();
+    }
     if (active >= limits_.max_active_runs)
       throw ApiError(429, "too_many_runs",
                      "already " + std::to_string(active) + " active runs (the limit is " +
                          std::to_string(limits_.max_active_runs) + "); cancel one or wait for one to finish");
+    // The search trees of active runs, at what a node of a live tree costs (measured,
+    // Limits::live_tree_node_bytes), stay within Limits::live_tree_bytes.
+    if (reserved + reservation > limits_.live_tree_bytes)
+      throw ApiError(429, "too_many_runs",
+                     "params.max_nodes: the active runs' search trees may already take " + std::to_string(reserved >> 20) +
+                         " MiB and this one " + std::to_string(reservation >> 20) + " MiB more (" +
+                         std::to_string(limits_.live_tree_node_bytes) + " bytes a node); the server holds at most " +
+                         std::to_string(limits_.live_tree_bytes >> 20) +
+                         " MiB of live search trees: lower max_nodes, or cancel a run or wait for one to finish",
+                     "params.max_nodes");
     number = next_++;
     ++creating_;
+    creating_bytes_ += reservation;
     do {
       id = random_run_id();
     } while (find_locked(id) || (store_ && store_->exists(id)));
@@ -54,22 +76,40 @@ std::shared_ptr<Run> RunManager::create(RunSpec spec) {
   } catch (const std::invalid_argument& e) {
     std::lock_guard<std::mutex> lock(mu_);
     --creating_;
+    creating_bytes_ -= reservation;
     throw unprocessable("map", e.what());
   } catch (...) {
     std::lock_guard<std::mutex> lock(mu_);
     --creating_;
+    creating_bytes_ -= reservation;
     throw;
   }
-  std::lock_guard<std::mutex> lock(mu_);
-  --creating_;
-  runs_[number] = run;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    --creating_;
+    creating_bytes_ -= reservation;
+    runs_[number] = run;
+  }
+  release(dropped);
   return run;
 }
 
+void RunManager::release(std::vector<std::shared_ptr<Run>>& dropped) {
+  const bool any = !dropped.empty() || trees_released_.exchange(false);
+  dropped.clear();  // the last reference, unless a request still holds the run
+  if (any) return_free_memory();
+}
+
 std::shared_ptr<Run> RunManager::get(const std::string& id) {
-  std::lock_guard<std::mutex> lock(mu_);
-  housekeeping_locked();
-  if (auto run = find_locked(id)) return run;
+  std::vector<std::shared_ptr<Run>> dropped;
+  std::shared_ptr<Run> run;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    housekeeping_locked(dropped);
+    run = find_locked(id);
+  }
+  release(dropped);
+  if (run) return run;
   throw not_found("no run \"" + id + "\" (runs are kept " + std::to_string(limits_.finished_ttl.count() / 60) +
                   " minutes after they end)");
 }
@@ -91,12 +131,13 @@ std::shared_ptr<Run> RunManager::find_locked(const std::string& id) const {
 }
 
 json RunManager::list() {
-  std::vector<std::shared_ptr<Run>> runs;
+  std::vector<std::shared_ptr<Run>> runs, dropped;
   {
     std::lock_guard<std::mutex> lock(mu_);
-    housekeeping_locked();
+    housekeeping_locked(dropped);
     for (auto it = runs_.rbegin(); it != runs_.rend(); ++it) runs.push_back(it->second);
   }
+  release(dropped);
   json out = json::array();
   for (const auto& r : runs) {
     const json s = r->summary();
@@ -113,7 +154,7 @@ int RunManager::active() const {
   return n;
 }
 
-void RunManager::housekeeping_locked() {
+void RunManager::housekeeping_locked(std::vector<std::shared_ptr<Run>>& dropped) {
   const auto now = Run::Clock::now();
   // Abandoned paused runs end: no request about them for idle_ttl and no stream watching.
   // A paused run's worker is parked, so its cancel is immediate (it never waits out
@@ -132,6 +173,7 @@ void RunManager::housekeeping_locked() {
       continue;
     }
     if (kept >= limits_.max_finished_runs || now - run.ended_at() > limits_.finished_ttl) {
+      dropped.push_back(it->second);
       it = decltype(it)(runs_.erase(std::next(it).base()));
       continue;
     }
@@ -139,6 +181,7 @@ void RunManager::housekeeping_locked() {
     nodes += run.retained_nodes();
     if (nodes > limits_.retained_tree_nodes) {
       nodes -= run.retained_nodes();
+      if (run.retained_nodes() > 0) trees_released_ = true;
       run.release_tree();
     }
     ++it;

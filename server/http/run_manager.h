@@ -2,17 +2,21 @@
 // The runs of the server: creates them (at most Limits::max_active_runs not yet ended:
 // the next gets 429), finds them by id (random, see random_run_id), lists them,
 // and keeps ended runs for a bounded time and count (dropping their search trees first
-// when the trees held exceed Limits::retained_tree_nodes). A paused run nobody touches (no
+// when the trees held exceed Limits::retained_tree_nodes). The search trees of active runs
+// are bounded by Limits::live_tree_bytes (each counted at its max_nodes); what dropped runs
+// and trees freed goes back to the system (memory.h). A paused run nobody touches (no
 // request, no open stream) for Limits::idle_ttl is cancelled, so abandoned step-mode runs
 // do not hold a slot forever.
 // Bookkeeping runs lazily on create/get/list.
 #include "http/run.h"
 #include "http/run_store.h"
 
+#include <atomic>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 namespace hexplan::http {
 
@@ -37,7 +41,11 @@ public:
   void shutdown();
 
 private:
-  void housekeeping_locked();
+  // Drops expired ended runs into `dropped` (freed by release() once mu_ is let go) and
+  // releases the oldest kept trees past Limits::retained_tree_nodes.
+  void housekeeping_locked(std::vector<std::shared_ptr<Run>>& dropped);
+  // Frees `dropped` and, when runs or trees were let go, returns the memory to the system.
+  void release(std::vector<std::shared_ptr<Run>>& dropped);
   std::shared_ptr<Run> find_locked(const std::string& id) const;
 
   const Limits& limits_;
@@ -46,6 +54,8 @@ private:
   std::map<std::uint64_t, std::shared_ptr<Run>> runs_;  // by creation number
   std::uint64_t next_ = 1;
   int creating_ = 0;  // runs being built outside the lock (they count against the cap)
+  std::uint64_t creating_bytes_ = 0;  // their reserved_tree_bytes, bytes
+  std::atomic<bool> trees_released_{false};  // a kept tree was released since the last trim
   bool shut_down_ = false;
 };
 

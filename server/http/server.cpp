@@ -53,16 +53,17 @@ Server::Server(ServerConfig config)
       ctx_{config_, config_.limits, http_, maps_, runs_, streams_, reads_, renders_} {
   if (config_.web_dir.empty()) config_.web_dir = io::data_root() / "web";
   const Limits& lim = config_.limits;
-  const int threads = lim.max_threads;
-  http_.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  http_.set_worker_threads(lim.max_threads);
+  http_.set_connection_limit(lim.max_connections);
   http_.set_payload_max_length(lim.max_body_bytes);
+  http_.set_head_byte_limit(lim.max_head_bytes);
   http_.set_request_byte_limit(lim.max_body_bytes + lim.max_head_bytes);
   http_.set_request_deadline(lim.request_deadline);
   http_.set_linger(lim.linger_bytes, lim.linger_time);
   http_.set_socket_options(exclusive_socket_options);
-  http_.set_read_timeout(2, 0);
+  http_.set_read_timeout(lim.read_timeout);
   http_.set_write_timeout(2, 0);
-  http_.set_keep_alive_timeout(2);
+  http_.set_idle_timeouts(lim.keep_alive_timeout, lim.read_timeout);
   http_.set_keep_alive_max_count(100);
   http_.set_tcp_nodelay(true);
   http_.set_default_headers({{"X-Content-Type-Options", "nosniff"}, {"Referrer-Policy", "no-referrer"}});
@@ -76,6 +77,12 @@ Server::Server(ServerConfig config)
       close_after_response(res);
       return httplib::Server::HandlerResponse::Handled;
     }
+  });
+  // The same guard, asked by the connection loop at a request's head: a body it refuses
+  // unread is not waited for.
+  http_.set_body_refusal_check([&lim, loopback](const httplib::Request& req) {
+    httplib::Response res;
+    return guard_request(req, res, lim, loopback) == httplib::Server::HandlerResponse::Handled;
   });
   http_.set_exception_handler(exception_to_500);
   // Errors httplib produces itself (no route, 413, 400 on a bad request line) get JSON

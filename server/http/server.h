@@ -67,6 +67,8 @@ public:
   // One connection on a connected socket, served on the calling thread, then closed
   // (tests/fuzz; needs bind(), not run()).
   void serve_connection(int fd) { http_.serve_socket(fd); }
+  // The connection loop's counts while run() serves (tests, measurements).
+  ConnectionCounts connection_counts() const { return http_.connection_counts(); }
   std::string url() const;
 
 private:

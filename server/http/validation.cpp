@@ -2,6 +2,7 @@
 
 #include "http/connection.h"
 #include "io/files.h"
+#include "io/run_request.h"
 #include "robot/robot.h"
 #include "terrain/terrain.h"
 
@@ -179,26 +180,22 @@ std::int64_t whole_number(const json& j, const std::string& field, std::int64_t 
   return static_cast<std::int64_t>(v);
 }
 
-std::uint64_t seed_value(const json& j, const std::string& field) {
-  if (j.is_number_unsigned()) return j.get<std::uint64_t>();
-  return static_cast<std::uint64_t>(whole_number(j, field, 0, (std::int64_t{1} << 53)));
+std::uint64_t seed_value(const json& j, const std::string& field) { return io::seed_from_json(j, field); }
+
+namespace {
+// The server's caps on a run's params (Limits), for the request builder.
+io::RequestCaps run_caps(const Limits& limits) {
+  io::RequestCaps caps;
+  caps.max_nodes = limits.max_nodes;
+  caps.max_time_s = limits.max_time_s;
+  caps.max_threads = limits.max_run_threads;
+  return caps;
 }
+}  // namespace
 
 // A run's params: the preset's defaults (the extended model unless params.preset says
-// otherwise), the given values over them, then the server's caps.
-Params run_params(const json& given, const Limits& limits) {
-  Params p = io::params_from_json(given, preset_params(kDefaultPreset), "params");
-  if (p.max_nodes > limits.max_nodes)
-    throw invalid_field("params.max_nodes", "the server allows at most " + std::to_string(limits.max_nodes) + " nodes per run");
-  if (p.time_limit_s > limits.max_time_s)
-    throw invalid_field("params.time_limit_s", "the server allows at most " + std::to_string(static_cast<int>(limits.max_time_s)) +
-                                                   " s of planning per run");
-  if (p.time_limit_s <= 0) p.time_limit_s = limits.max_time_s;
-  if (p.threads > limits.max_run_threads)
-    throw invalid_field("params.threads", "the server runs each search on " + std::to_string(limits.max_run_threads) +
-                                              " thread (runs share the machine; an iteration stays one sample)");
-  return p;
-}
+// otherwise), the given values over them, then the server's caps (io::request_params).
+Params run_params(const json& given, const Limits& limits) { return io::request_params(given, run_caps(limits)); }
 
 namespace {
 
@@ -245,10 +242,7 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
     spec.params_given = it != body.end();
     if (spec.params_given) rq.params = run_params(*it, limits);
     auto mode = body.find("mode");
-    if (mode != body.end() && mode->is_string() && mode->get<std::string>() == "step")
-      spec.step_mode = true;
-    else if (mode != body.end() && !(mode->is_string() && mode->get<std::string>() == "run"))
-      throw invalid_field("mode", "must be \"run\" or \"step\"");
+    if (mode != body.end()) spec.step_mode = io::step_mode_from_json(*mode);
     it = body.find("faults");
     if (it != body.end()) spec.added_faults = io::faults_from_json(*it, "faults");
     it = body.find("seed");
@@ -259,58 +253,36 @@ RunSpec parse_run_spec(const json& body, const MapStore& maps, const Limits& lim
 
   it = body.find("method");
   if (it == body.end() && !spec.continue_run.empty()) return spec;  // the continued run's method
-  if (it == body.end()) throw invalid_field("method", "is required (see GET /api/methods)");
-  if (!it->is_string()) throw invalid_field("method", "must be a string");
-  const auto method = method_from_name(it->get<std::string>());
-  if (!method) {
-    std::string names;
-    for (const MethodInfo& m : method_registry()) names += (names.empty() ? "" : ", ") + std::string(m.name);
-    throw invalid_field("method", "unknown method \"" + it->get<std::string>() + "\" (one of: " + names + ")");
+  if (!spec.continue_run.empty()) {
+    rq.method = io::method_from_json(*it);
+    return spec;
   }
-  rq.method = *method;
-  if (!spec.continue_run.empty()) return spec;
-
-  it = body.find("map");
-  if (it == body.end()) throw invalid_field("map", "is required (a map name or a hexplan.map/1 object)");
-  if (it->is_string()) {
-    const std::string name = it->get<std::string>();
-    auto m = maps.find(name, "map");
-    if (!m) throw ApiError(404, "not_found", "map: no built-in or saved map \"" + name + "\" (see GET /api/maps)", "map");
-    rq.map = std::move(*m);
-    spec.map_name = name;
-  } else if (it->is_object()) {
-    rq.map = io::map_from_json(*it, "map");
-    spec.map_name = rq.map.name.empty() ? "inline" : rq.map.name;
-  } else {
+  // A run from the start: the one request builder of the API and the CLI (io/run_request.h)
+  // decides method, robot (the server's, elspider), params (with the server's caps),
+  // broken_legs, faults, the leg rule, seed and mode; the map is found here.
+  const auto resolve_map = [&]() -> MapSpec {
+    const auto m = body.find("map");
+    if (m == body.end()) throw invalid_field("map", "is required (a map name or a hexplan.map/1 object)");
+    if (m->is_string()) {
+      const std::string name = m->get<std::string>();
+      auto found = maps.find(name, "map");
+      if (!found) throw ApiError(404, "not_found", "map: no built-in or saved map \"" + name + "\" (see GET /api/maps)", "map");
+      spec.map_name = name;
+      return std::move(*found);
+    }
+    if (m->is_object()) {
+      MapSpec inline_map = io::map_from_json(*m, "map");
+      spec.map_name = inline_map.name.empty() ? "inline" : inline_map.name;
+      return inline_map;
+    }
     throw invalid_field("map", "must be a map name or a hexplan.map/1 object");
-  }
-  rq.robot = io::load_robot("elspider");
-
-  it = body.find("params");
-  rq.params = run_params(it != body.end() ? *it : json::object(), limits);
-
-  it = body.find("broken_legs");
-  if (it != body.end()) rq.broken = io::broken_from_json(*it, "broken_legs");
-  it = body.find("faults");  // [{"leg": 3, "step": 12}]: legs that break mid-walk (docs/model.md §7.3)
-  if (it != body.end()) {
-    rq.faults = io::faults_from_json(*it, "faults", FaultSchedule::from_mask(rq.broken));
-    rq.broken = rq.faults.at(0);
-  }
-  int broken = 0;
-  for (int i = 0; i < kLegs; ++i) broken += has_leg(rq.schedule().ever(), i) ? 1 : 0;
-  if (broken == kLegs) throw unprocessable("broken_legs", "all six legs are broken: the robot cannot stand or walk");
-  if (kLegs - broken < 3)
-    throw unprocessable("broken_legs", "only " + std::to_string(kLegs - broken) +
-                                           " legs are usable: a hexapod needs at least three to stand");
-
-  it = body.find("seed");
-  if (it != body.end()) rq.seed = seed_value(*it, "seed");
-
-  it = body.find("mode");
-  if (it != body.end()) {
-    if (!it->is_string() || (it->get<std::string>() != "run" && it->get<std::string>() != "step"))
-      throw invalid_field("mode", "must be \"run\" or \"step\"");
-    spec.step_mode = it->get<std::string>() == "step";
+  };
+  try {
+    io::BuiltRequest built = io::build_run_request(body, resolve_map, run_caps(limits), "elspider");
+    rq = std::move(built.request);
+    spec.step_mode = built.step_mode;
+  } catch (const io::UnprocessableRequest& e) {
+    throw ApiError(422, "unprocessable", e.message(), e.field());
   }
   return spec;
 }
@@ -348,11 +320,11 @@ void continue_plan(RunSpec& spec, const Plan& old, const std::string& old_map_na
   rq.faults = f;
   rq.broken = f.at(0);
   spec.map_name = old_map_name;
-  int usable = 0;
-  for (int i = 0; i < kLegs; ++i) usable += has_leg(f.ever(), i) ? 0 : 1;
-  if (usable < 3)
-    throw unprocessable("faults", "only " + std::to_string(usable) +
-                                      " legs are usable: a hexapod needs at least three to stand");
+  try {
+    io::check_usable_legs(f, "faults");  // the rule of every request (io/run_request.h)
+  } catch (const io::UnprocessableRequest& e) {
+    throw ApiError(422, "unprocessable", e.message(), e.field());
+  }
 }
 
 int parse_step_iterations(const json& body, const Limits& limits) {

@@ -41,6 +41,9 @@ Context& context() {
   return c;
 }
 
+// Pictures up to this many pixels keep the GL context for the next one (larger ones drop it).
+constexpr long kKeepContextPixels = 1024L * 1024L;
+
 // Framebuffer with colour and depth-stencil renderbuffers.
 struct Target {
   GLuint fbo = 0, color = 0, depth = 0;
@@ -180,10 +183,22 @@ Image rasterize(const Picture& pic) {
   Context& c = context();
   if (!OSMesaMakeCurrent(c.ctx, c.dummy.data(), GL_UNSIGNED_BYTE, 16, 16))
     throw std::runtime_error("OSMesa: cannot make the context current");
-  // Whatever happens below, leave no context current on this thread.
+  // Whatever happens below, leave no context current on this thread. After a large
+  // picture the context goes too (it is made again, in a few ms, for the next picture):
+  // Mesa keeps the last framebuffers it drew into (128 MiB at 4096x4096, at 2048x2048 with
+  // 4x multisampling) for as long as the context lives, whatever is deleted.
   struct Release {
-    ~Release() { OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0); }
-  } release;
+    Context& c;
+    bool drop = false;
+    ~Release() {
+      OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
+      if (drop) {
+        OSMesaDestroyContext(c.ctx);
+        c.ctx = nullptr;
+      }
+    }
+  } release{c};
+  release.drop = static_cast<long>(w) * h > kKeepContextPixels;
   while (glGetError() != GL_NO_ERROR) {
   }
   GLint max_samples = 0;

@@ -13,6 +13,10 @@ add_executable(http_tests
   attack_test.cpp
   edges_test.cpp
   probe_test.cpp
+  memory_test.cpp
+  memory_limits_test.cpp
+  request_builder_test.cpp
+  connections_test.cpp
 )
 target_link_libraries(http_tests PRIVATE hexplan_http GTest::gtest_main hexplan_warnings)
 target_compile_definitions(http_tests PRIVATE HEXPLAN_BINARY="$<TARGET_FILE:hexplan>")

@@ -51,11 +51,17 @@ TEST(Cli, BadInputExitsTwoNamingTheProblem) {
   struct Case {
     std::string args, message;
   } cases[] = {
-      {"plan --map flat --method nope", "hexplan plan: --method: unknown method \"nope\" (see `hexplan methods`)"},
-      {"plan --map flat --method tripod --broken 7", "hexplan plan: --broken: leg numbers are 1-6 separated by commas, got \"7\""},
-      {"plan --map flat --method tripod --set foo=1", "hexplan plan: --set: unknown parameter 'foo' (see `hexplan params`)"},
-      {"plan --map flat --method tripod --set n_samp=0", "hexplan plan: --set: parameter n_samp = 0 is out of range [1, 100000]"},
-      {"plan --map flat --method tripod --set n_samp=abc", "hexplan plan: --set n_samp: must be a finite number, got \"abc\""},
+      // The request's own fields are judged by the API's request builder (io/run_request.h),
+      // with its messages and field names (issue 21 item 8).
+      {"plan --map flat --method nope",
+       "hexplan plan: method: unknown method \"nope\" (one of: tripod, wave, free-gait, mcts, fast-mcts-random, "
+       "fast-mcts-expert, sliding-mcts)"},
+      {"plan --map flat --method tripod --broken 7", "hexplan plan: broken_legs[0]: must be in [1, 6], got 7"},
+      {"plan --map flat --method tripod --broken 1,2,3,4",
+       "hexplan plan: broken_legs: only 2 legs are usable: a hexapod needs at least three to stand"},
+      {"plan --map flat --method tripod --set foo=1", "hexplan plan: params.foo: is not a known parameter (see GET /api/params)"},
+      {"plan --map flat --method tripod --set n_samp=0", "hexplan plan: params.n_samp: parameter n_samp = 0 is out of range [1, 100000]"},
+      {"plan --map flat --method tripod --set n_samp=abc", "hexplan plan: params.n_samp: must be a number"},
       {"plan --map /nonexistent/map.json --method tripod", "hexplan plan: /nonexistent/map.json: is not a readable file"},
       {"plan --map flat --method tripod --bogus 1", "hexplan plan: --bogus: is not an option of this command (see --help)"},
       {"plan --method tripod", "hexplan plan: --map: is required (a built-in map name or a path)"},
