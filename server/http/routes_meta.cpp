@@ -1,14 +1,37 @@
-// GET /api/health, /api/methods, /api/params; the maps: list, get, save, random.
+// GET /api/health (with the server's limits), /api/methods, /api/params; the maps: list, get, save, random.
 #include "http/server.h"
 #include "http/validation.h"
 
 namespace hexplan::http {
 
+namespace {
+
+// The limits a client plans by (docs/api.md "GET /api/health"): the values this server was
+// started with, so a page never copies them. Durations in seconds.
+json limits_json(const Limits& l) {
+  return {{"max_active_runs", l.max_active_runs},
+          {"max_time_s", l.max_time_s},
+          {"max_nodes", l.max_nodes},
+          {"max_run_threads", l.max_run_threads},
+          {"max_step_iterations", l.max_step_iterations},
+          {"max_streams", l.max_streams},
+          {"max_body_bytes", l.max_body_bytes},
+          {"max_json_depth", l.max_json_depth},
+          {"max_finished_runs", l.max_finished_runs},
+          {"finished_ttl_s", l.finished_ttl.count()},
+          {"idle_ttl_s", l.idle_ttl.count()},
+          {"max_user_maps", l.max_user_maps},
+          {"max_saved_runs", l.max_saved_runs}};
+}
+
+}  // namespace
+
 void add_meta_routes(Context& ctx) {
   HardenedServer& http = ctx.http;
 
   http.Get("/api/health", guarded([&ctx](const httplib::Request&, httplib::Response& res) {
-    send_json(res, 200, {{"status", "ok"}, {"version", "0.1"}, {"runs", ctx.runs.active()}, {"streams", ctx.streams.open()}});
+    send_json(res, 200, {{"status", "ok"}, {"version", "0.1"}, {"runs", ctx.runs.active()}, {"streams", ctx.streams.open()},
+                         {"limits", limits_json(ctx.limits)}});
   }));
   http.Get("/api/methods", guarded([](const httplib::Request&, httplib::Response& res) {
     send_json(res, 200, io::method_registry_json());

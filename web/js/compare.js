@@ -1,17 +1,18 @@
 // Compare: runs several methods on the same map (same legs, seed and parameters) and shows
 // their metrics in one table and their paths side by side, each on a small copy of the map
-// (and all together on the main map). At most four runs go at once (the server's cap);
-// the rest wait for a slot.
+// (and all together on the main map). Runs go at once up to one less than the server's
+// cap on active runs (GET /api/health limits.max_active_runs; one slot stays free for
+// the main view), the rest wait for a slot.
 import { term } from './glossary.js';
-import { api } from './api.js';
+import { api, followRun } from './api.js';
 import { fmtCount } from './ui.js';
 import { plural } from './shown.js';
+import { limit } from './limits.js';
 
 export const COMPARE_COLOURS = {
   tripod: '#8d6e63', wave: '#9e9d24', 'free-gait': '#00897b', mcts: '#5e35b1',
   'fast-mcts-random': '#e53935', 'fast-mcts-expert': '#fb8c00', 'sliding-mcts': '#1e88e5',
 };
-const MAX_PARALLEL = 4;
 
 export class Compare {
   constructor(els, ctx) {
@@ -40,7 +41,10 @@ export class Compare {
 
   clear() {
     this.generation++;
-    for (const e of this.entries) if (e.id && !e.done) api.cancel(e.id).catch(() => {});
+    for (const e of this.entries) {
+      if (e.follow) e.follow.close();
+      if (e.id && !e.done) api.cancel(e.id).catch(() => {});
+    }
     this.entries = [];
     this.render();
     this.ctx.changed();
@@ -48,6 +52,16 @@ export class Compare {
   async start() {
     const methods = this.chosen();
     if (!methods.length) { this.ctx.message('Tick at least one method to compare.', 'error'); return; }
+    // the server's run slots and time cap bound every wait: without them, no comparison
+    let parallel, timeCap;
+    try {
+      parallel = Math.max(1, limit('max_active_runs') - 1);
+      timeCap = limit('max_time_s');
+    } catch (err) {
+      console.error(`Compare: ${err.message}`);
+      this.ctx.message(`Compare cannot start: ${err.message}`, 'error');
+      return;
+    }
     this.clear();
     const gen = this.generation;
     this.entries = methods.map((m) => ({ method: m, status: 'waiting', id: null, result: null, plan: null, error: null, progress: null, done: false }));
@@ -58,15 +72,15 @@ export class Compare {
     const launch = async () => {
       while (next < this.entries.length && gen === this.generation) {
         const e = this.entries[next++];
-        await this.runOne(e, gen);
+        await this.runOne(e, gen, timeCap);
       }
     };
-    await Promise.all(Array.from({ length: Math.min(MAX_PARALLEL - 1, this.entries.length) }, launch));
+    await Promise.all(Array.from({ length: Math.min(parallel, this.entries.length) }, launch));
   }
   // One compared run, every wait bounded: a free run slot at most SLOT_WAIT_MS, each
   // request REQUEST_MS, the run's end its time limit (the server's cap when none is set)
   // plus END_SLACK_MS; past any of them the entry says so and the run is cancelled.
-  async runOne(e, gen) {
+  async runOne(e, gen, timeCap) {
     try {
       const body = this.ctx.body(e.method);
       let r;
@@ -80,7 +94,7 @@ export class Compare {
       e.id = r.id; e.status = 'running';
       if (gen === this.generation) this.ctx.committed(false);  // the entry names its runs
       this.render();
-      await this.follow(e, gen, (body.params && body.params.time_limit_s) || SERVER_TIME_CAP_S);
+      await this.follow(e, gen, (body.params && body.params.time_limit_s) || timeCap);
     } catch (err) {
       e.status = 'error'; e.error = err.message; e.done = true;
     }
@@ -99,32 +113,68 @@ export class Compare {
     this.render();
     // followed in the background: the entry is shown at once, the results as they are read
     Promise.all(this.entries.filter((e) => e.id).map(async (e) => {
-      try { await this.follow(e, gen, SERVER_TIME_CAP_S, 0); } catch (err) { e.status = 'error'; e.error = err.message; e.done = true; }
+      try { await this.follow(e, gen, limit('max_time_s')); } catch (err) { e.status = 'error'; e.error = err.message; e.done = true; }
       if (gen === this.generation) { this.render(); this.ctx.changed(); }
     }));
   }
 
-  // Follows run e.id to its end (polling its summary), at most its time limit plus
-  // END_SLACK_MS; past that it is cancelled and an error says so.
-  async follow(e, gen, limit, wait = 300) {
-    {
-      const deadline = Date.now() + limit * 1000 + END_SLACK_MS;
-      while (gen === this.generation) {
-        await sleep(wait);
-        wait = 300;
-        if (Date.now() > deadline) {
-          api.cancel(e.id).catch(() => {});
-          throw new Error(`no result within ${Math.round((limit * 1000 + END_SLACK_MS) / 1000)} s (its time limit is ${limit} s): cancelled`);
+  // Follows run e.id to its end by its event stream, as the run view does (`progress`
+  // while it runs, `finished` at its end; no tree is kept), then reads its summary once for
+  // the plan. At most its time limit plus END_SLACK_MS: past that it is cancelled and an
+  // error says so. A stream the server refuses or drops for good (503 with 28 streams open,
+  // a run kept only on disk) is followed by one read of the summary (an ended run is
+  // taken from it), then opened again RESTREAM_MS later. A new comparison (clear()) closes it.
+  follow(e, gen, limit) {
+    const budget = limit * 1000 + END_SLACK_MS;
+    return new Promise((resolve, reject) => {
+      let stream = null, retry = null, deadline = null, settled = false;
+      const handle = { close: () => end() };
+      const end = (err) => {
+        if (settled) return;
+        settled = true;
+        clearTimeout(deadline); clearTimeout(retry);
+        if (stream) stream.close();
+        if (e.follow === handle) e.follow = null;
+        if (err) reject(err); else resolve();
+      };
+      e.follow = handle;
+      deadline = setTimeout(() => {
+        api.cancel(e.id).catch(() => {});
+        end(new Error(`no result within ${Math.round(budget / 1000)} s (its time limit is ${limit} s): cancelled`));
+      }, budget);
+      const take = (s) => { e.status = s.status; e.result = s.result; e.plan = s.plan; e.progress = s.progress; e.done = true; end(); };
+      const isLive = (status) => status === 'running' || status === 'paused';
+      // one read of the summary: the ended run's plan, or where a refused stream stands
+      const read = async (what) => {
+        try {
+          const s = await bounded(api.run(e.id), what);
+          if (settled) return;
+          if (!isLive(s.status)) { take(s); return; }
+          e.progress = s.progress; this.renderProgress(e);
+        } catch (err) {
+          if (err.status === 404 || err.status === 500) { end(err); return; }
         }
-        const s = await bounded(api.run(e.id), `the state of run ${e.id}`);
-        e.progress = s.progress;
-        if (s.status !== 'running' && s.status !== 'paused') {
-          e.status = s.status; e.result = s.result; e.plan = s.plan; e.done = true;
-          break;
-        }
-        this.renderProgress(e);
-      }
-    }
+        if (!settled) retry = setTimeout(open, RESTREAM_MS);
+      };
+      const open = () => {
+        if (settled) return;
+        if (gen !== this.generation) { end(); return; }
+        stream = followRun(e.id, {
+          onEvents: (evs) => {
+            if (settled) return;
+            let ended = false;
+            for (const ev of evs) {
+              if (ev.type === 'snapshot' && ev.run) { e.progress = ev.run.progress || e.progress; if (!isLive(ev.run.status)) ended = true; }
+              else if (ev.type === 'progress') e.progress = ev.progress || e.progress;
+              else if (ev.type === 'finished' || ev.type === 'error') ended = true;  // followRun closes on either
+            }
+            if (ended) { stream.close(); read(`the result of run ${e.id}`); } else this.renderProgress(e);
+          },
+          onError: () => { if (!settled) read(`the state of run ${e.id}`); },
+        });
+      };
+      open();
+    });
   }
 
   renderProgress(e) {
@@ -290,8 +340,8 @@ export function summary(r, { from = 0 } = {}) {
 const sleep = (ms) => new Promise((res) => setTimeout(res, ms));
 const SLOT_WAIT_MS = 60000;      // waiting for one of the server's run slots (429)
 const REQUEST_MS = 30000;        // one request
-const SERVER_TIME_CAP_S = 300;   // the server's planning-time cap (docs/api.md Limits)
 const END_SLACK_MS = 30000;      // beyond the time limit: the iteration in progress, the plan's fetch
+const RESTREAM_MS = 2000;        // a refused or lost stream is opened again after this
 // A request that has not answered within REQUEST_MS is an error naming what it was for.
 function bounded(promise, what) {
   let timer;

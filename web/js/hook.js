@@ -5,6 +5,7 @@
 // the benchmarks measure frames with their own requestAnimationFrame counter.
 
 import { highlightedGhost } from './maplayers.js';
+import { servedLimits } from './limits.js';
 
 export function installHook(app, parts) {
   const { run, gait, player, treeView, methods, compare, doc } = parts;
@@ -36,6 +37,8 @@ export function installHook(app, parts) {
       // the rollout the map highlights (with its label), of the latest iteration's rollouts
       rollout: (() => { const gs = app.ghosts || [], i = highlightedGhost(gs); return i >= 0 ? { node: gs[i].node, advance: gs[i].advance, group: gs.filter((g) => g.group === gs[i].group).length } : null; })(),
       compare: compare.snapshot(),
+      // the server's limits as the page read them (GET /api/health)
+      limits: servedLimits(),
     };
   };
   window.hexplan = Object.freeze({

@@ -27,6 +27,7 @@ import { installPlaybackPanel } from './playbackpanel.js';
 import { installUrlSync } from './urlsync.js';
 import { installShown } from './shown.js';
 import { installGlossary } from './glossary.js';
+import { loadLimits, missingLimitMessage } from './limits.js';
 
 const app = {
   doc: new MapDoc(emptyMap()),
@@ -231,7 +232,11 @@ async function init() {
   editor.setTool('pan');
   installHook(app, { run, gait, player, treeView, methods, compare, view, doc: app.doc, editor, url: ctx.url, currentBroken });
   try {
-    const [ms, ps] = await Promise.all([api.methods(), api.params()]);
+    const [ms, ps, health] = await Promise.all([api.methods(), api.params(), api.health()]);
+    // the server's limits (compare's run slots, the time cap, parameter caps): from the
+    // server, never copied into the page; a missing one is said, not guessed (limits.js)
+    const missing = loadLimits(health);
+    if (missing.length) { console.error(missingLimitMessage(missing)); toast(missingLimitMessage(missing), 'error', 15000); }
     methods.load(ms, ps);
     compare.renderChoices(ms);
   } catch (e) {

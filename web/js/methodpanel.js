@@ -2,6 +2,11 @@
 // from GET /api/params (default, range, unit, help), showing the ones the chosen method
 // reads. Only values that differ from the default are sent with a run.
 import { usesExpert } from './methodkind.js';
+import { hasLimit, limit } from './limits.js';
+
+// Parameters the server narrows (docs/api.md Limits): the parameter and the limit of
+// GET /api/health that caps it.
+const CAPPED = { time_limit_s: 'max_time_s', max_nodes: 'max_nodes', threads: 'max_run_threads' };
 
 // Which methods a parameter's `methods` text names ("all", "mcts methods", "rollouts",
 // "free-gait, rollouts", "mcts, sliding-mcts", ...).
@@ -28,7 +33,16 @@ export class MethodPanel {
   }
   load(methods, params) {
     this.methods = methods;
-    this.params = params;
+    // the registry's range, narrowed to the server's cap where it has one; a cap the server
+    // did not give leaves the registry's range and says so in the help (limits.js)
+    this.params = params.map((p) => {
+      const cap = CAPPED[p.name];
+      if (!cap) return p;
+      if (!hasLimit(cap)) return { ...p, help: `${p.help} (The server did not give its cap, limits.${cap}.)` };
+      const max = Math.min(p.max, limit(cap));
+      const zero = p.name === 'time_limit_s' ? `; 0 or empty: ${max} s` : '';
+      return { ...p, max, help: `${p.help} (This server allows at most ${max}${zero}.)` };
+    });
     const sel = this.els.select;
     sel.innerHTML = '';
     for (const m of methods) {

@@ -8,6 +8,7 @@ import { validateMap } from './mapmodel.js';
 import { NONE } from './tree.js';
 import { summary } from './compare.js';
 import { plural } from './shown.js';
+import { limitOrUndefined } from './limits.js';
 
 export function installRunPanel(ctx) {
   const { app, view, run, player, methods, gait } = ctx;
@@ -115,7 +116,9 @@ export function installRunPanel(ctx) {
       app.pendingStep = undefined;
       if (run.error && run.error.status === 404) {
         // the continued run is gone (the server keeps the newest ended runs on disk)
-        const msg = `Run ${c.run} is not on the server any more (it keeps the newest 200 ended runs), so its continuation from step ${c.step} cannot be shown. Run plans this map from the start.`;
+        const kept = limitOrUndefined('max_saved_runs');
+        const keeps = kept === undefined ? 'it keeps only the newest ended runs; how many, it did not say: limits.max_saved_runs' : `it keeps the newest ${kept} ended runs`;
+        const msg = `Run ${c.run} is not on the server any more (${keeps}), so its continuation from step ${c.step} cannot be shown. Run plans this map from the start.`;
         run.error = { status: 404, code: run.error.code, message: msg };
         showError(run.error);
       }
