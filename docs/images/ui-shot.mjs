@@ -2,6 +2,7 @@
 // it: Sliding-MCTS across `hole` (seed 1, the UI's default extended model) plans to the
 // goal; at step 8 the user breaks L5 and replans from there; the continued plan reaches the
 // goal and the picture shows its step 24 (the gait chart red for L5 from its lift on).
+// Then the same page at 1600x1000, 1280x720, 800x900 and 390x844 (ui-WxH.png beside OUT).
 // Run by docs/images/make-images.sh against a `hexplan serve` it starts:
 //   HEXPLAN_URL=http://127.0.0.1:PORT node docs/images/ui-shot.mjs OUT.png
 // Every wait is bounded; it fails loudly when the page logs an error or a plan differs
@@ -25,6 +26,14 @@ try {
   await page.mouse.move(0, 0);
   await page.waitForTimeout(300);  // the last frame of the canvases
   await page.screenshot({ path: out });
+  // The same page at the four window sizes a user has (docs/images/ui-WxH.png beside OUT):
+  // a large and a laptop screen, a narrow window and a phone.
+  const dir = out.includes('/') ? out.slice(0, out.lastIndexOf('/') + 1) : '';
+  for (const [width, height] of [[1600, 1000], [1280, 720], [800, 900], [390, 844]]) {
+    await page.setViewportSize({ width, height });
+    await page.waitForTimeout(500);  // the canvases redraw at the new size
+    await page.screenshot({ path: `${dir}ui-${width}x${height}.png` });
+  }
   const bad = app.unexpected();
   if (bad.length) throw new Error(`the page logged errors:\n${bad.join('\n')}`);
   console.log(`${out}: ${s.run.method}, L${LEG} broken at step ${K}, ${s.committedSteps} steps, shown at step ${SHOW}`);

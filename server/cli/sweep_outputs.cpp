@@ -3,8 +3,10 @@
 #include "cli/bench_report.h"
 #include "cli/sweep_records.h"
 #include "io/files.h"
+#include "render/renderer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -278,6 +280,70 @@ void write_bench_report(const SweepSpec& spec, const std::vector<SweepRecord>& r
   if (figures && !rows.empty()) write_figures(out, rows, cells, densities, spec.methods);
 }
 
+// The summary's figures (Figs. 11b and 12a of the paper, by map group instead of density, and
+// the pass rate per fault set): fig_pass_rate_per_fault.png, fig_mean_advance.png (mean +- sd),
+// fig_time_per_step.png (median, and the range over the runs).
+void write_summary_figures(const SweepSpec& spec, const std::vector<SweepRecord>& records, const fs::path& out) {
+  using render::BarChart;
+  using render::ChartSeries;
+  std::vector<std::string> groups, faults;
+  std::map<std::pair<std::string, std::string>, std::vector<const SweepRecord*>> by_group, by_fault;
+  for (const SweepFault& f : spec.faults) faults.push_back(f.name());
+  for (const SweepRecord& r : records) {
+    const SweepRun run = spec.run(r.index);
+    const std::string g = map_group(*run.map);
+    if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    by_group[{g, run.method}].push_back(&r);
+    by_fault[{run.fault.name(), run.method}].push_back(&r);
+  }
+  BarChart pass{"Pass rate per fault set", "runs that reached the goal (%)", faults, {}, "fault set"};
+  BarChart advance{"Mean advance per map group, mean +- sd", "advance (m)", groups, {}, "maps"};
+  BarChart time{"Time per step per map group, median and range", "time per step (ms)", groups, {}, "maps"};
+  const double nan = std::nan("");
+  for (std::size_t k = 0; k < spec.methods.size(); ++k) {
+    const std::string& m = spec.methods[k];
+    ChartSeries p, a, t;
+    p.name = a.name = t.name = m;
+    p.color = a.color = t.color = static_cast<int>(k);
+    for (const std::string& f : faults) {
+      const auto it = by_fault.find({f, m});
+      int goal = 0;
+      if (it != by_fault.end())
+        for (const SweepRecord* r : it->second) goal += r->reached_goal ? 1 : 0;
+      p.y.push_back(it == by_fault.end() || it->second.empty() ? nan : 100.0 * goal / static_cast<double>(it->second.size()));
+    }
+    for (const std::string& g : groups) {
+      const auto it = by_group.find({g, m});
+      if (it == by_group.end() || it->second.empty()) {
+        for (auto* v : {&a.y, &a.lo, &a.hi, &t.y, &t.lo, &t.hi}) v->push_back(nan);
+        continue;
+      }
+      double sum = 0, sq = 0;
+      std::vector<double> times;
+      for (const SweepRecord* r : it->second) {
+        sum += r->advance;
+        sq += r->advance * r->advance;
+        if (r->steps > 0) times.push_back(r->time_per_step_ms);
+      }
+      const double n = static_cast<double>(it->second.size()), mean = sum / n;
+      const double sd = n > 1 ? std::sqrt(std::max(0.0, (sq - n * mean * mean) / (n - 1))) : 0;
+      a.y.push_back(mean);
+      a.lo.push_back(mean - sd);
+      a.hi.push_back(mean + sd);
+      std::sort(times.begin(), times.end());
+      t.y.push_back(times.empty() ? nan : times[times.size() / 2]);
+      t.lo.push_back(times.empty() ? nan : times.front());
+      t.hi.push_back(times.empty() ? nan : times.back());
+    }
+    pass.series.push_back(p);
+    advance.series.push_back(a);
+    time.series.push_back(t);
+  }
+  io::write_file_atomic(out / "fig_pass_rate_per_fault.png", render::loaded::bar_chart_png(pass, 1100, 600));
+  io::write_file_atomic(out / "fig_mean_advance.png", render::loaded::bar_chart_png(advance, 1100, 600));
+  io::write_file_atomic(out / "fig_time_per_step.png", render::loaded::bar_chart_png(time, 1100, 600));
+}
+
 }  // namespace
 
 void write_sweep_outputs(const SweepSpec& spec, const std::vector<SweepRecord>& records, const json& meta, const fs::path& out,
@@ -300,6 +366,7 @@ void write_sweep_outputs(const SweepSpec& spec, const std::vector<SweepRecord>& 
     if (spec.report == "faults" || spec.report == "families") write_faults_report(spec, records, out);
   }
   if (ompl) write_ompl(spec, records, meta, out / "ompl");
+  if (figures && !records.empty() && spec.report != "bench") write_summary_figures(spec, records, out);
 }
 
 }  // namespace hexplan::cli

@@ -11,6 +11,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -288,6 +289,40 @@ TEST(SweepCommand, AKilledSweepResumesToTheSameOutcomes) {
   const io::json meta = io::parse_json(io::read_file(out / "sweep.json"));
   EXPECT_EQ(meta["sessions"].size(), 2u);
   EXPECT_EQ(meta["sessions"][1]["runs_recorded_before"], before);
+}
+
+TEST(SweepCommand, CtrlCKeepsWhatFinishedAndResumeRunsTheRest) {
+  const fs::path& whole = reference_folder();
+  TempDir dir;
+  const fs::path spec = write_spec(dir.path, "small.json", kSmallSpec);
+  const fs::path out = dir.path / "out";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string bin = kBin;
+    const int null = ::open("/dev/null", O_WRONLY);
+    if (null >= 0) ::dup2(null, 2);
+    ::execl(bin.c_str(), bin.c_str(), "sweep", spec.c_str(), "--out", out.c_str(), "--jobs", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  bool sent = false;
+  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60); !sent && std::chrono::steady_clock::now() < until;) {
+    if (fs::exists(out / "records.jsonl") && record_lines(out) >= 2) sent = ::kill(pid, SIGINT) == 0;
+    else std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(sent);
+  // Exit 130; the outputs hold exactly the recorded runs (the run in flight is dropped).
+  ASSERT_TRUE(WIFEXITED(status)) << status;
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const std::size_t kept = record_lines(out);
+  ASSERT_LT(kept, static_cast<std::size_t>(kSmallRuns));
+  EXPECT_EQ(lines_of(io::read_file(out / "outcomes.csv")).size(), 1 + kept);
+  EXPECT_EQ(io::parse_json(io::read_file(out / "sweep.json"))["state"], "interrupted");
+  const Result resumed = sh(sweep(spec, out, "--resume --jobs 2"));
+  ASSERT_EQ(resumed.code, 0) << resumed.out;
+  EXPECT_EQ(io::read_file(out / "outcomes.csv"), io::read_file(whole / "outcomes.csv"));
 }
 
 TEST(SweepCommand, ATornLastRecordIsDroppedAndRunAgain) {
