@@ -130,7 +130,8 @@ export function centroidArea(poly) {
 export function supportGeometry(feet, support, cog, bmMin) {
   const pts = feet.filter((_, i) => support[i]);
   const hull = convexHull(pts);
-  const reduced = offsetInward(hull, bmMin);
+  // bm_min comes from GET /api/params: until it has answered there is no reduced polygon.
+  const reduced = Number.isFinite(bmMin) ? offsetInward(hull, bmMin) : [];
   const margin = stabilityMargin(hull, cog);
   return { hull, reduced, margin };
 }

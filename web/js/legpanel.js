@@ -80,16 +80,17 @@ export function installLegPanel(ctx) {
       b.disabled = ctx.run.active;
     }
     const robot = ctx.currentRobot();
-    const bmMin = ctx.methods.value('bm_min') ?? 0.05;
+    const bmMin = ctx.methods.value('bm_min');  // the server's default until the user sets one
     const usable = LEGS - app.broken.size;
     const list = names(sorted(app.broken), ', ');
     if (usable === 0) message('Impossible: all six legs are broken. The server will refuse this run.', 'error');
     else if (usable < 3) message(`Impossible: only ${usable} usable leg${usable === 1 ? '' : 's'}: at least three must support the body. The server will refuse this run.`, 'error');
+    else if (bmMin === undefined) message('', 'info');  // GET /api/params has not answered: no verdict yet
     else {
       // legs broken at the start stand on the ground (`fault_standing` 1, the extended
       // model) or are up from the first instant (0, the paper): only then can the robot
       // fail to stand at all
-      const up = (ctx.methods.value('fault_standing') ?? 1) === 0;
+      const up = ctx.methods.value('fault_standing') === 0;
       const stand = up ? standVerdict(robot, app.broken, bmMin) : null;
       const walk = stand ? null : walkVerdict(robot, app.broken, bmMin);
       if (stand) message(stand, 'error');

@@ -154,7 +154,7 @@ installMapLayers(view, {
   map: () => app.doc.map,
   pose: () => currentPose(),
   broken: () => currentBroken(),
-  bmMin: () => methods.value('bm_min') ?? 0.05,
+  bmMin: () => methods.value('bm_min'),  // undefined until GET /api/params has answered
   setLastPose: (p) => { app.lastPose = p; },
   hoverLeg: () => app.hoverLeg,
 });

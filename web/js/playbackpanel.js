@@ -43,7 +43,8 @@ export function installPlaybackPanel(ctx) {
   function setWarning(k) {
     const el = $('#replan-warning');
     const leg = Number($('#replan-leg').value);
-    const bmMin = ctx.methods.value('bm_min') ?? 0.05;
+    const bmMin = ctx.methods.value('bm_min');  // the server's default until the user sets one
+    if (bmMin === undefined) return;  // GET /api/params has not answered: no verdict yet
     const broken = k >= 0 && leg >= 1 && leg <= 6 ? brokenAt(ctx.run.plan, k) : null;
     const key = broken ? `${ctx.run.run.id}|${k}|${[...broken].sort().join(',')}|${leg}|${bmMin}` : '';
     if (el.dataset.key === key) return;
