@@ -11,7 +11,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -88,6 +87,26 @@ std::string sweep(const fs::path& spec, const fs::path& out, const std::string& 
 }
 
 std::size_t record_lines(const fs::path& dir) { return lines_of(io::read_file(dir / "records.jsonl")).size(); }
+
+// Starts `command` in the background as `sh -c "exec COMMAND"` (so the pid is the command's
+// own), its output dropped.
+pid_t start_in_background(const std::string& command) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + command + " >/dev/null 2>&1").c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Waits until DIR/records.jsonl holds at least `n` records (polling every 5 ms, at most 60 s).
+bool wait_for_records(const fs::path& dir, std::size_t n) {
+  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60); std::chrono::steady_clock::now() < until;) {
+    if (fs::exists(dir / "records.jsonl") && record_lines(dir) >= n) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
 
 // The one-machine result of kSmallSpec, made once for the tests that compare with it.
 const fs::path& reference_folder() {
@@ -256,23 +275,12 @@ TEST(SweepCommand, AKilledSweepResumesToTheSameOutcomes) {
   TempDir dir;
   const fs::path spec = write_spec(dir.path, "small.json", kSmallSpec);
   const fs::path out = dir.path / "out";
-  const pid_t pid = ::fork();
+  const pid_t pid = start_in_background(sweep(spec, out, "--jobs 1"));
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", (sweep(spec, out, "--jobs 1") + " 2>/dev/null").c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // kill -9 once two runs are recorded (the runs take a tenth of a second or more each).
-  bool killed = false;
-  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60); std::chrono::steady_clock::now() < until;) {
-    if (fs::exists(out / "records.jsonl") && record_lines(out) >= 2) {
-      ::kill(pid, SIGKILL);
-      sh("pkill -9 -f '" + out.string() + "'");  // sh -c's hexplan and its run
-      killed = true;
-      break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const bool killed = wait_for_records(out, 2);
+  ::kill(pid, SIGKILL);
+  sh("pkill -9 -f '" + out.string() + "'");  // the run in flight, orphaned
   ::waitpid(pid, nullptr, 0);
   ASSERT_TRUE(killed) << "the sweep recorded fewer than 2 runs within 60 s";
   const std::size_t before = record_lines(out);
@@ -296,20 +304,9 @@ TEST(SweepCommand, CtrlCKeepsWhatFinishedAndResumeRunsTheRest) {
   TempDir dir;
   const fs::path spec = write_spec(dir.path, "small.json", kSmallSpec);
   const fs::path out = dir.path / "out";
-  const pid_t pid = ::fork();
+  const pid_t pid = start_in_background(sweep(spec, out, "--jobs 1"));
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    const std::string bin = kBin;
-    const int null = ::open("/dev/null", O_WRONLY);
-    if (null >= 0) ::dup2(null, 2);
-    ::execl(bin.c_str(), bin.c_str(), "sweep", spec.c_str(), "--out", out.c_str(), "--jobs", "1", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  bool sent = false;
-  for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60); !sent && std::chrono::steady_clock::now() < until;) {
-    if (fs::exists(out / "records.jsonl") && record_lines(out) >= 2) sent = ::kill(pid, SIGINT) == 0;
-    else std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  const bool sent = wait_for_records(out, 2) && ::kill(pid, SIGINT) == 0;
   int status = 0;
   ::waitpid(pid, &status, 0);
   ASSERT_TRUE(sent);
@@ -446,7 +443,7 @@ namespace {
 // mpirun as root (docs/sweep.md): Open MPI's documented switches, and --oversubscribe for 3
 // ranks on a 2-core machine.
 std::string mpirun(int ranks, const std::string& command) {
-  return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 mpirun -np " +
+  return "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 mpirun -np " +
          std::to_string(ranks) + " " + command;
 }
 }  // namespace
@@ -466,18 +463,13 @@ TEST(SweepMpi, ARankThatDiesStopsTheSweepAndResumeFinishesIt) {
   TempDir dir;
   const fs::path spec = write_spec(dir.path, "small.json", kSmallSpec);
   const fs::path out = dir.path / "mpi";
-  const pid_t pid = ::fork();
+  const pid_t pid = start_in_background(mpirun(3, sweep(spec, out, "--jobs 0")));
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::execl("/bin/sh", "sh", "-c", (mpirun(3, sweep(spec, out, "--jobs 0")) + " >/dev/null 2>&1").c_str(),
-            static_cast<char*>(nullptr));
-    _exit(127);
-  }
   // Rank 2 (found by its OMPI_COMM_WORLD_RANK) is killed once a run is recorded.
   bool killed = false;
   for (const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
        !killed && std::chrono::steady_clock::now() < until;) {
-    if (fs::exists(out / "records.jsonl") && record_lines(out) >= 1) {
+    if (wait_for_records(out, 1)) {
       for (const auto& e : fs::directory_iterator("/proc")) {
         const std::string name = e.path().filename().string();
         if (name.find_first_not_of("0123456789") != std::string::npos) continue;
