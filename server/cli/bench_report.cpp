@@ -1,4 +1,5 @@
 #include "cli/bench_report.h"
+#include "cli/csv.h"
 
 #include "io/files.h"
 #include "plan/plan.h"
@@ -27,12 +28,6 @@ double median(std::vector<double> v) {
 std::string title_of(const std::string& method) {
   const auto m = method_from_name(method);
   return m ? method_info(*m).title : method;
-}
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
 }
 }  // namespace
 

@@ -15,6 +15,7 @@
 // summary tables on stdout.
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/csv.h"
 #include "cli/sweep.h"
 #include "cli/sweep_records.h"
 #include "io/files.h"
@@ -82,11 +83,6 @@ struct FaultRun {
   bool valid() const { return check == "valid"; }
 };
 
-std::string csv_field(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 // Red (0 m) -> yellow -> green (the goal) for the picture.
 std::string colour(double fraction) {
@@ -163,12 +159,6 @@ std::string check_lines(const std::vector<FaultRun>& runs) {
   return md.str();
 }
 
-std::string percent(int part, int whole) {
-  if (whole == 0) return "-";
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%.0f%%", 100.0 * part / whole);
-  return buf;
-}
 
 std::string fraction_csv(int part, int whole) {
   if (whole == 0) return "";
@@ -191,9 +181,9 @@ void builtin_report(const std::vector<FaultRun>& runs, const std::vector<FaultCa
     const StanceCheck& st = stance.at(r.fault.legs);
     csv << case_name(r.fault) << ',' << r.map << ',' << r.method << ',' << r.seed << ',' << params.preset << ','
         << r.status << ',' << (res.reached_goal ? "true" : "false") << ',' << res.advance << ',' << goal
-        << ',' << res.steps << ',' << res.time_per_step_ms << ',' << csv_field(res.reason) << ','
-        << csv_field(st.possible ? "possible" : st.reason) << ',' << csv_field(r.file) << ','
-        << csv_field(r.check) << '\n';
+        << ',' << res.steps << ',' << res.time_per_step_ms << ',' << csv_field(res.reason, true) << ','
+        << csv_field(st.possible ? "possible" : st.reason, true) << ',' << csv_field(r.file, true) << ','
+        << csv_field(r.check, true) << '\n';
   }
   io::write_file_atomic(out / "faults.csv", csv.str());
 
@@ -341,8 +331,8 @@ void family_report(const std::vector<FaultRun>& runs, const std::vector<std::str
         << ',' << (r.fault.legs == 0 ? std::string("none") : fault_name(r.fault.legs)) << ','
         << (r.fault.legs == 0 ? std::string() : std::to_string(r.fault.step)) << ',' << r.status << ','
         << (res.reached_goal ? "true" : "false") << ',' << res.advance << ',' << goal << ',' << res.steps << ','
-        << res.time_per_step_ms << ',' << verdicts[k].cls << ',' << csv_field(verdicts[k].proof) << ','
-        << csv_field(res.reason) << ',' << csv_field(r.file) << ',' << csv_field(r.check) << '\n';
+        << res.time_per_step_ms << ',' << verdicts[k].cls << ',' << csv_field(verdicts[k].proof, true) << ','
+        << csv_field(res.reason, true) << ',' << csv_field(r.file, true) << ',' << csv_field(r.check, true) << '\n';
   }
   io::write_file_atomic(out / "families.csv", csv.str());
 

@@ -1,6 +1,7 @@
 // The files a sweep folder's records make (docs/sweep.md "Outputs"): outcomes.csv,
 // results.csv, summary.md, the OMPL benchmark logs, and `hexplan bench`'s files.
 #include "cli/bench_report.h"
+#include "cli/csv.h"
 #include "cli/sweep_records.h"
 #include "io/files.h"
 #include "render/renderer.h"
@@ -19,12 +20,6 @@ namespace {
 using io::json;
 namespace fs = std::filesystem;
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
 
 std::string fixed(double v, int digits = 6) {
   char buf[64];
@@ -49,12 +44,6 @@ std::string outcome_cells(const SweepRecord& r, const SweepRun& run) {
   return s.str();
 }
 
-std::string percent(int part, int whole) {
-  if (whole == 0) return "-";
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%.0f%%", 100.0 * part / whole);
-  return buf;
-}
 
 // The group a map belongs to in the summary: its family, its random field's density, or itself.
 std::string map_group(const SweepMap& m) {
