@@ -49,8 +49,15 @@ file(RELATIVE_PATH HEXPLAN_LIB_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${HEXPLAN_I
 set(HEXPLAN_SOURCE_ROOT "${CMAKE_CURRENT_SOURCE_DIR}")
 set(HEXPLAN_BUILD_ROOT "${CMAKE_BINARY_DIR}")
 
+# The libraries and the hexplan binary build as unity builds (CMake joins their sources, 8
+# to a translation unit, so the heavy headers are parsed once per 8 files): about half the
+# compile CPU of one unit per file (README, "Performance"). The test suites build file by
+# file. -DHEXPLAN_UNITY=OFF builds every file alone.
+option(HEXPLAN_UNITY "Unity build of the libraries and the hexplan binary" ON)
+set(CMAKE_UNITY_BUILD ${HEXPLAN_UNITY})
 add_subdirectory(planner)
 add_subdirectory(server)
+set(CMAKE_UNITY_BUILD OFF)
 
 install(TARGETS hexplan RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS hexplan_render_module LIBRARY DESTINATION ${HEXPLAN_INSTALL_PKGLIBDIR})

@@ -54,7 +54,7 @@ std::string map_group(const SweepMap& m) {
   }
 }
 
-struct Tally {
+struct SummaryTally {
   int runs = 0, goal = 0, failed = 0;  // failed: crashed, timeout or refused
   double advance = 0, steps = 0, time_per_step_ms = 0, step_length = 0;
   void add(const SweepRecord& r) {
@@ -77,8 +77,8 @@ struct Tally {
 
 std::string summary_md(const SweepSpec& spec, const std::vector<SweepRecord>& records, const json& meta) {
   std::vector<std::string> groups;
-  std::map<std::pair<std::string, std::string>, Tally> by_group, by_fault;
-  std::map<std::string, Tally> by_method;
+  std::map<std::pair<std::string, std::string>, SummaryTally> by_group, by_fault;
+  std::map<std::string, SummaryTally> by_method;
   std::vector<std::string> fault_names;
   for (const SweepFault& f : spec.faults) fault_names.push_back(f.name());
   for (const SweepRecord& r : records) {

@@ -8,8 +8,6 @@ namespace hexplan::http {
 
 namespace {
 
-void put(std::string& s, double v) { append_number(s, v); }
-void put(std::string& s, std::uint64_t v) { append_number(s, v); }
 
 constexpr const char* kColumns[] = {"id", "parent", "depth", "visits", "value", "step",
                                     "advance", "x", "y", "support", "on_plan"};
@@ -17,18 +15,18 @@ constexpr int kColumnCount = 11;
 
 void put_cell(std::string& s, const TreeNodeRecord& n, int column) {
   switch (column) {
-    case 0: put(s, std::uint64_t{n.id}); break;
+    case 0: append_number(s, std::uint64_t{n.id}); break;
     case 1:
       if (n.parent == 0xFFFFFFFFu) s += "null";
-      else put(s, std::uint64_t{n.parent});
+      else append_number(s, std::uint64_t{n.parent});
       break;
-    case 2: put(s, std::uint64_t{n.depth}); break;
-    case 3: put(s, std::uint64_t{n.visits}); break;
-    case 4: put(s, n.value); break;
-    case 5: put(s, n.step); break;
-    case 6: put(s, n.advance); break;
-    case 7: put(s, n.x); break;
-    case 8: put(s, n.y); break;
+    case 2: append_number(s, std::uint64_t{n.depth}); break;
+    case 3: append_number(s, std::uint64_t{n.visits}); break;
+    case 4: append_number(s, n.value); break;
+    case 5: append_number(s, n.step); break;
+    case 6: append_number(s, n.advance); break;
+    case 7: append_number(s, n.x); break;
+    case 8: append_number(s, n.y); break;
     case 9:
       s += '"';
       s += support_state_string(n.support);
