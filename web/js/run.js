@@ -349,7 +349,9 @@ export class RunController {
         t.masterBranch = (ev.path || []).slice();
         t.version++;
         this.captions.push(cap.captionMaster(ev));
-        this.hooks.phase('backup');
+        // phases are shown in step mode only (the server streams them only then); a run
+        // followed live in run mode still gets master-branch events
+        if (this.run && this.run.mode === 'step') this.hooks.phase('backup');
         break;
       case 'root_slid':
         t.setRoot(ev.root);

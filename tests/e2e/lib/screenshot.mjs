@@ -13,13 +13,43 @@ const HERE = path.dirname(fileURLToPath(import.meta.url));
 export const BASELINES = path.join(HERE, '..', 'baselines');
 export const ARTIFACTS = path.join(HERE, '..', 'artifacts');
 
-// Elements whose text depends on timing are masked out of every screenshot.
+// Elements whose text depends on timing are masked out of every screenshot. Their numbers
+// (times, counts) and run ids are also written as one character each while the picture is
+// taken, so that a time of "0.0123 s" against "0.012 s" cannot wrap a line and move what
+// lies below the mask (their own text is put back right after).
 export const VOLATILE = ['#progress-text', '#metrics', '#toast', '#coords', '#run-id'];
+
+async function steadyVolatileText(page) {
+  return page.evaluate((selectors) => {
+    const saved = [];
+    for (const sel of selectors)
+      for (const el of document.querySelectorAll(sel)) {
+        const walk = document.createTreeWalker(el, NodeFilter.SHOW_TEXT);
+        for (let n; (n = walk.nextNode());) {
+          saved.push([n, n.nodeValue]);
+          n.nodeValue = n.nodeValue.replace(/\b[0-9a-f]*\d[0-9a-f]*\b|\d+(?:[.,]\d+)*/g, '0');
+        }
+      }
+    window.__volatileText = saved;
+  }, VOLATILE);
+}
+async function restoreVolatileText(page) {
+  await page.evaluate(() => {
+    for (const [n, v] of window.__volatileText || []) n.nodeValue = v;
+    window.__volatileText = null;
+  });
+}
 
 export async function expectScreenshot(page, name, { clip, locator, maxDiffRatio = 0.004, threshold = 0.12 } = {}) {
   const mask = VOLATILE.map((s) => page.locator(s));
   const opts = { animations: 'disabled', caret: 'hide', mask, maskColor: '#ff00ff', scale: 'css' };
-  const buf = locator ? await locator.screenshot(opts) : await page.screenshot({ ...opts, clip });
+  await steadyVolatileText(page);
+  let buf;
+  try {
+    buf = locator ? await locator.screenshot(opts) : await page.screenshot({ ...opts, clip });
+  } finally {
+    await restoreVolatileText(page);
+  }
   fs.mkdirSync(ARTIFACTS, { recursive: true });
   const base = path.join(BASELINES, name + '.png');
   if (process.env.UPDATE_BASELINES === '1') {
