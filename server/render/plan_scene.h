@@ -26,4 +26,15 @@ std::vector<Vec2> shape_outline(const Shape& shape, int segments = 64);
 // Feet of the legs in `legs`, in leg order.
 std::vector<Vec2> feet_of(const StateRecord& s, LegMask legs);
 
+// How a view paints each leg at state `step`, as the page draws it (web/js/main.js
+// currentBroken, web/js/robotdraw.js) and as the gait chart colours it: a broken leg red (a
+// leg broken at the start, and a leg broken mid-walk once it is up after its fault step;
+// before that it still carries load, docs/model.md §7.3), a healthy leg that is up held up
+// for want of a foothold (grey, not a fault of the leg), any other leg as a working one.
+struct LegPaint {
+  LegMask broken = 0;  // drawn broken: red
+  LegMask held = 0;    // up and not broken: held up, grey
+};
+LegPaint leg_paint(const Plan& plan, int step);
+
 }  // namespace hexplan::render

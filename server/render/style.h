@@ -46,7 +46,8 @@ constexpr Rgba reduced_poly = rgb(0, 140, 140);
 constexpr Rgba sector = rgb(46, 139, 87);
 constexpr Rgba body = rgb(72, 84, 110);
 constexpr Rgba leg = rgb(40, 44, 52);
-constexpr Rgba fault = rgb(214, 39, 40);
+constexpr Rgba fault = rgb(214, 39, 40);      // a broken leg
+constexpr Rgba held = rgb(158, 158, 158);     // a healthy leg held up for want of a foothold (the gait chart's grey)
 constexpr Rgba cog = rgb(200, 0, 200);
 constexpr Rgba goal = rgb(0, 150, 60);
 // Gait chart (paper Fig. 13)

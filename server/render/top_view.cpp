@@ -18,7 +18,8 @@ std::vector<LegendEntry> legend_entries() {
           {"reduced polygon", colors::reduced_poly, LegendMark::Line},
           {"workspace", colors::sector, LegendMark::Band},
           {"COG", colors::cog, LegendMark::Dot},
-          {"fault leg", colors::fault, LegendMark::Ring},
+          {"broken leg", colors::fault, LegendMark::Ring},
+          {"held up (no foothold)", colors::held, LegendMark::Ring},
           {"goal", colors::goal, LegendMark::Ring}};
 }
 
@@ -131,7 +132,7 @@ void draw_robot(Canvas& cv, const Plan& plan, int step, const PlotFrame& f, cons
   const Robot robot(plan.robot);
   const StateRecord& s = plan.states[static_cast<std::size_t>(step)];
   const double ppm = f.plot.w / (f.x1 - f.x0);
-  const LegMask fault = legs_up(s);
+  const LegPaint paint = leg_paint(plan, step);
   for (int leg = 0; leg < kLegs; ++leg) {
     const std::vector<P> px = to_px(f, sector_outline(robot.workspace(leg, s.body, s.yaw)));
     cv.fill_polygon(px, with_alpha(colors::sector, 20));
@@ -157,8 +158,11 @@ void draw_robot(Canvas& cv, const Plan& plan, int step, const PlotFrame& f, cons
   cv.polyline(body_px, st.line, colors::body, true);
   const double foot_r = std::max(3.0 * st.scale, plan.robot.foot_radius * ppm);
   for (int leg = 0; leg < kLegs; ++leg) {
-    const bool bad = has_leg(fault, leg);
-    const Rgba c = bad ? colors::fault : colors::leg;
+    // broken: red; held up for want of a foothold: grey (as the page and the gait chart);
+    // both drawn up, a hollow foot
+    const bool broken = has_leg(paint.broken, leg), held = has_leg(paint.held, leg);
+    const bool bad = broken || held;
+    const Rgba c = broken ? colors::fault : held ? colors::held : colors::leg;
     const Vec2 ce = robot.to_world(s.body, s.yaw, robot.coxa_end_body(leg));
     const Vec2& foot = s.feet[static_cast<std::size_t>(leg)];
     const P hip = f.to_px(hips[static_cast<std::size_t>(leg)].x(), hips[static_cast<std::size_t>(leg)].y());

@@ -108,7 +108,7 @@ void draw_terrain(Picture& pic, const Plan& plan) {
 // The joints of one leg at a state, world metres.
 struct LegPose {
   Vec3 hip, coxa_end, knee, foot;
-  bool up = false;  // held up: broken or faulty (red)
+  bool up = false;  // up at rest: broken (red) or held up for want of a foothold (grey)
 };
 
 LegPose leg_pose(const Plan& plan, const Robot& robot, const StateRecord& s, int leg) {
@@ -124,7 +124,9 @@ LegPose leg_pose(const Plan& plan, const Robot& robot, const StateRecord& s, int
   return p;
 }
 
-void draw_robot(Mesh& mesh, const Plan& plan, const StateRecord& s) {
+void draw_robot(Mesh& mesh, const Plan& plan, int step) {
+  const StateRecord& s = plan.states[static_cast<std::size_t>(step)];
+  const LegPaint paint = leg_paint(plan, step);
   const Robot robot(plan.robot);
   const RobotGeometry& g = plan.robot;
   const double h = g.body_height;
@@ -139,14 +141,16 @@ void draw_robot(Mesh& mesh, const Plan& plan, const StateRecord& s) {
   mesh.sphere(at_z(robot.to_world(s.body, s.yaw, Vec2(g.body_radius * 0.55, 0)), h + 0.07), 0.06, rgb(240, 200, 0));
   for (int leg = 0; leg < kLegs; ++leg) {
     const LegPose p = leg_pose(plan, robot, s, leg);
-    const Rgba link = p.up ? colors::fault : kLeg3d;
+    // as the page and the gait chart: broken red, held up for want of a foothold grey
+    const Rgba mark = has_leg(paint.broken, leg) ? colors::fault : has_leg(paint.held, leg) ? colors::held : kJoint3d;
+    const Rgba link = has_leg(paint.broken, leg) ? colors::fault : has_leg(paint.held, leg) ? colors::held : kLeg3d;
     mesh.cylinder(p.hip, p.coxa_end, 0.035, link);    // coxa
     mesh.cylinder(p.coxa_end, p.knee, 0.032, link);   // thigh
     mesh.cylinder(p.knee, p.foot, 0.024, link);       // shank
     mesh.sphere(p.hip, 0.045, kJoint3d);
     mesh.sphere(p.coxa_end, 0.045, kJoint3d);
     mesh.sphere(p.knee, 0.04, kJoint3d);
-    mesh.sphere(p.foot, std::max(0.03, g.foot_radius * 1.4), p.up ? colors::fault : kJoint3d);
+    mesh.sphere(p.foot, std::max(0.03, g.foot_radius * 1.4), mark);
   }
 }
 
@@ -203,12 +207,13 @@ void draw_3d(Picture& pic, const Plan& plan, int step, const Style& st, const st
   {
     Mesh mesh(scene);
     swung = draw_trajectories(mesh, plan, step, cs.eye);
-    draw_robot(mesh, plan, s);
+    draw_robot(mesh, plan, step);
   }
   pic.batches.push_back(std::move(scene));
 
   // Overlay: leg names above the knees (the highest joints, rarely hidden), title, legend.
   const Robot robot(plan.robot);
+  const LegPaint paint = leg_paint(plan, step);
   for (int leg = 0; leg < kLegs; ++leg) {
     const LegPose lp = leg_pose(plan, robot, s, leg);
     const auto p = project(pic.camera, pic.viewport, lp.knee + Vec3(0, 0, 0.13));
@@ -216,7 +221,7 @@ void draw_3d(Picture& pic, const Plan& plan, int step, const Style& st, const st
     const std::string name = "L" + std::to_string(leg + 1);
     const double w = text_width(name, st.px) + st.px_of(8);
     cv.fill_rect({p->x - w / 2, p->y - st.px * 0.75, w, st.px * 1.5}, rgb(255, 255, 255, 200));
-    cv.text(name, *p, {st.px, lp.up ? colors::fault : colors::ink, Align::Center, VAlign::Middle});
+    cv.text(name, *p, {st.px, has_leg(paint.broken, leg) ? colors::fault : has_leg(paint.held, leg) ? colors::muted : colors::ink, Align::Center, VAlign::Middle});
   }
   cv.fill_rect({0, 0, static_cast<double>(pic.width), st.px_title * 1.75}, rgb(255, 255, 255, 170));
   cv.text(title, {st.px_of(10), st.px_title * 0.88}, {st.px_title, colors::ink, Align::Left, VAlign::Middle});
@@ -224,7 +229,8 @@ void draw_3d(Picture& pic, const Plan& plan, int step, const Style& st, const st
   for (int leg = 0; leg < kLegs; ++leg)
     if (has_leg(swung, leg)) legend.push_back({"L" + std::to_string(leg + 1) + " swing", leg_color(leg), LegendMark::Line});
   legend.push_back({"body path", colors::path, LegendMark::Line});
-  legend.push_back({"leg up (fault)", colors::fault, LegendMark::Box});
+  legend.push_back({"broken leg", colors::fault, LegendMark::Box});
+  legend.push_back({"held up (no foothold)", colors::held, LegendMark::Box});
   draw_legend_box(cv, legend, pic.width - st.px_of(10), st.px_title * 1.75 + st.px_of(8), st);
 }
 

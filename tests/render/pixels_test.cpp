@@ -172,6 +172,143 @@ TEST(View3d, BodyTopAndSkyHaveTheirColours) {
   EXPECT_LE(delta(img.at(static_cast<int>(foot->x), static_cast<int>(foot->y)), colors::fault), 40);
 }
 
+// A healthy leg held up for want of a foothold is grey in the top and 3-D views and a
+// broken leg red, as the page (web/js/robotdraw.js) and the gait chart paint them. The plan:
+// the free gait across `hole` with L5 broken (extended preset), planned afresh, and the
+// stored Sliding-MCTS plan of the same (tests/golden/plans); the step and the legs come from
+// each plan (the first step where a leg that is not broken is up, and a broken leg is up:
+// L2 over the hole).
+struct HeldAndBroken {
+  int step = -1, held = -1, broken = -1;
+};
+HeldAndBroken find_held_and_broken(const Plan& plan) {
+  for (std::size_t k = 0; k < plan.states.size(); ++k) {
+    const StateRecord& s = plan.states[k];
+    const LegMask broken = plan.faults.at(static_cast<int>(k));
+    HeldAndBroken f;
+    for (int leg = 0; leg < kLegs; ++leg) {
+      const bool up = !has_leg(s.contact, leg);
+      if (up && !has_leg(broken, leg) && f.held < 0) f.held = leg;
+      if (up && has_leg(broken, leg) && f.broken < 0) f.broken = leg;
+    }
+    if (f.held >= 0 && f.broken >= 0) {
+      f.step = static_cast<int>(k);
+      return f;
+    }
+  }
+  return {};
+}
+
+const Plan& hole_free_gait_broken5() {
+  static const Plan plan = [] {
+    PlanRequest rq;
+    rq.map = io::load_map("hole");
+    rq.robot = io::load_robot("elspider");
+    rq.method = Method::FreeGait;
+    rq.params = preset_params("extended");  // the server's and the CLI's (the paper's stops at step 2)
+    rq.broken = leg_bit(4);
+    rq.seed = 1;
+    return make_plan(rq);
+  }();
+  return plan;
+}
+
+// Is the pixel a shade of `c` (the 3-D view lights a colour by a factor in [0.52, 1])?
+bool lit_shade_of(Rgba got, Rgba c) {
+  for (double k = 0.52; k <= 1.0 + 1e-9; k += 0.01) {
+    const Rgba want = rgb(static_cast<int>(std::lround(c.r * k)), static_cast<int>(std::lround(c.g * k)), static_cast<int>(std::lround(c.b * k)));
+    if (delta(got, want) <= 6) return true;
+  }
+  return false;
+}
+
+void check_top_view_leg_colours(const Plan& plan) {
+  const HeldAndBroken f = find_held_and_broken(plan);
+  ASSERT_GE(f.step, 0) << "the plan has no step with a healthy leg held up and a broken leg up";
+  ASSERT_NE(f.held, 4);
+  EXPECT_EQ(f.broken, 4);
+  const int w = 1000, h = 520;
+  const Image img = decode_png(render_plan_png(plan, nullptr, View::Top, f.step, w, h));
+  const Style st = Style::for_size(w, h);
+  const PlotFrame fr = top_view_layout(plan, whole(w, h), st).frame;
+  const Robot robot(plan.robot);
+  const StateRecord& s = plan.states[static_cast<std::size_t>(f.step)];
+  // Each leg is drawn hip -> coxa end -> foot in its colour: a point of the coxa-end -> foot
+  // segment, and the ring around the foot (hollow: white inside).
+  auto leg_pixels = [&](int leg, Rgba want, const char* what) {
+    const Vec2 ce = robot.to_world(s.body, s.yaw, robot.coxa_end_body(leg));
+    const Vec2& foot = s.feet[static_cast<std::size_t>(leg)];
+    int hits = 0, tried = 0;
+    for (double t : {0.3, 0.4, 0.5, 0.6}) {
+      const Vec2 q = ce + t * (foot - ce);
+      ++tried;
+      hits += near_color(img, fr.to_px(q.x(), q.y()), want, 12) ? 1 : 0;
+    }
+    EXPECT_GE(hits, tried - 1) << what << " L" << leg + 1 << " at step " << f.step << ": its leg line is not that colour";
+    const P foot_px = fr.to_px(foot.x(), foot.y());
+    EXPECT_TRUE(near_color(img, foot_px, rgb(255, 255, 255), 3)) << what << " L" << leg + 1 << ": a hollow foot";
+    const double ppm = fr.plot.w / (fr.x1 - fr.x0), r = std::max(3.0 * st.scale, plan.robot.foot_radius * ppm);
+    int ring = 0;
+    for (double dx = -r - 2; dx <= -r + 2; dx += 1) ring += near_color(img, {foot_px.x + dx, foot_px.y}, want, 40) ? 1 : 0;
+    EXPECT_GE(ring, 1) << what << " L" << leg + 1 << ": no ring of that colour around the foot";
+  };
+  leg_pixels(f.held, colors::held, "held up");
+  leg_pixels(f.broken, colors::fault, "broken");
+}
+
+TEST(LegColours, HeldUpGreyAndBrokenRedInTheTopView) {
+  {
+    SCOPED_TRACE("free gait, hole, L5 broken");
+    check_top_view_leg_colours(hole_free_gait_broken5());
+  }
+  {
+    SCOPED_TRACE("stored plan hole-sliding-broken5");
+    check_top_view_leg_colours(stored_plan("hole-sliding-broken5").plan);
+  }
+  // the two colours are the gait chart's (and the page's chart) for those legs
+  EXPECT_TRUE(colors::held == colors::gait_held);
+  EXPECT_TRUE(colors::fault == colors::gait_fault);
+}
+
+void check_3d_leg_colours(const Plan& plan) {
+  const HeldAndBroken f = find_held_and_broken(plan);
+  ASSERT_GE(f.step, 0);
+  Picture pic;
+  pic.width = 960, pic.height = 600;
+  draw_3d(pic, plan, f.step, Style::for_size(pic.width, pic.height), "3-D leg colours");
+  const Image img = rasterize(pic);
+  const StateRecord& s = plan.states[static_cast<std::size_t>(f.step)];
+  // An up foot hangs at its virtual foothold, lifted clear of the ground; the sphere there
+  // and the pixels around its centre are lit shades of the leg's colour.
+  auto foot_is = [&](int leg, Rgba want, Rgba not_want, const char* what) {
+    const Vec2& p = s.feet[static_cast<std::size_t>(leg)];
+    const auto c = project(pic.camera, pic.viewport, Vec3(p.x(), p.y(), std::max(plan.robot.swing_clearance, 0.2) + plan.robot.foot_radius));
+    ASSERT_TRUE(c.has_value());
+    int yes = 0, no = 0;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Rgba got = img.at(static_cast<int>(c->x) + dx, static_cast<int>(c->y) + dy);
+        yes += lit_shade_of(got, want) ? 1 : 0;
+        no += lit_shade_of(got, not_want) ? 1 : 0;
+      }
+    EXPECT_GE(yes, 5) << what << " L" << leg + 1 << " at step " << f.step << ": its foot is not that colour";
+    EXPECT_EQ(no, 0) << what << " L" << leg + 1 << " at step " << f.step;
+  };
+  foot_is(f.held, colors::held, colors::fault, "held up");
+  foot_is(f.broken, colors::fault, colors::held, "broken");
+}
+
+TEST(LegColours, HeldUpGreyAndBrokenRedInThe3dView) {
+  {
+    SCOPED_TRACE("free gait, hole, L5 broken");
+    check_3d_leg_colours(hole_free_gait_broken5());
+  }
+  {
+    SCOPED_TRACE("stored plan hole-sliding-broken5");
+    check_3d_leg_colours(stored_plan("hole-sliding-broken5").plan);
+  }
+}
+
 TEST(TreeView, CommittedRootAndColourBar) {
   const StoredPlan& sp = stored_plan("trenches-sliding-tree");
   ASSERT_FALSE(sp.tree.empty());
