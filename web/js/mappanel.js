@@ -105,8 +105,16 @@ export function installMapPanel(ctx) {
     const version = doc.version;
     try {
       const r = await api.saveMap(name, body);
-      if (doc.version === version) { doc.map.name = name; doc.markSaved(name); }
       app.mapOrigin = name;
+      if (doc.version === version) {
+        // the page's state and its address change together: the map is named saved and the
+        // address names it in the same task, before the map list is fetched again (a link
+        // copied right after the save opens this map)
+        if (!app.mapList.some((m) => m.name === name)) app.mapList = [...app.mapList, { name, builtin: false, description: doc.map.description || '' }];
+        doc.map.name = name;
+        doc.markSaved(name);
+        ctx.url.save();
+      }
       await refreshMapList(doc.version === version ? name : '');
       toast(`Saved "${r.name || name}".`, 'ok');
       updateMapUi();

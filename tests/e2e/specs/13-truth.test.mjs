@@ -83,6 +83,42 @@ test('1: flat, free gait, replan at step 5 with L3, Clear, save as a new map, re
   }
 });
 
+// 1b. Saving names the map in the page and in the address together: with the map list's
+// answer held back (as on a slow or fresh machine, where test 1 once saw the state named
+// before the address), the moment the state says saved under NAME the address says
+// map=NAME, and that address, opened at once in another page, opens the saved map.
+test('1b: save as a new map while the map list answers slowly: state and address change together', async () => {
+  const NAME = `slowlist-${Date.now().toString(36)}`;
+  const app = await openApp('map=flat&method=free-gait&seed=1');
+  let other = null;
+  try {
+    const { page } = app;
+    await page.click('#clear-map');
+    await waitState(page, (s) => s.map.dirty && s.map.footholds === 0, null, 5000);
+    let held = 0;
+    await page.route('**/api/maps', async (route) => {
+      if (route.request().method() !== 'GET') return route.continue();
+      held++;
+      await new Promise((r) => setTimeout(r, 2000));
+      try { await route.continue(); } catch { /* the page went on */ }
+    });
+    await page.fill('#map-name', NAME);
+    await page.click('#save-map');
+    const s = await waitState(page, (s, n) => s.map.name === n && !s.map.dirty, NAME, 10000);
+    assert.equal(hashOf(s).get('map'), NAME, s.hash);
+    assert.ok(held >= 1 || (await page.evaluate(() => document.querySelector('#map-select').value)) === NAME, 'the map list was asked for after the save');
+    // the address copied now opens the saved map
+    other = await openApp(s.hash.slice(1));
+    const o = await waitState(other.page, (st, n) => st.ready && st.map.name === n, NAME, 20000);
+    assert.equal(o.map.footholds, 0);
+    await page.unroute('**/api/maps');
+  } finally {
+    if (other) await other.close();
+    await app.close();
+    await api('DELETE', `/api/maps/${NAME}`);
+  }
+});
+
 // 2. Compare's paths belong to the map they were planned on.
 test("2: compare on hole, then pick flat: no comparison of hole on flat", async () => {
   const app = await openApp('map=hole&method=tripod&seed=1');
