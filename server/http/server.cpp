@@ -20,6 +20,7 @@ const std::vector<RouteMethods>& api_routes() {
       {std::regex("/api/health"), "GET"},
       {std::regex("/api/methods"), "GET"},
       {std::regex("/api/params"), "GET"},
+      {std::regex("/api/legsets"), "GET"},
       {std::regex("/api/maps"), "GET"},
       {std::regex("/api/maps/random"), "GET, PUT, POST"},
       {std::regex("/api/maps/[^/]+"), "GET, PUT, DELETE"},

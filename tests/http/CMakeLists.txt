@@ -18,6 +18,7 @@ add_executable(http_tests
   request_builder_test.cpp
   connections_test.cpp
   limits_api_test.cpp
+  legsets_api_test.cpp
 )
 target_link_libraries(http_tests PRIVATE hexplan_http GTest::gtest_main hexplan_warnings)
 target_compile_definitions(http_tests PRIVATE HEXPLAN_BINARY="$<TARGET_FILE:hexplan>")

@@ -54,6 +54,7 @@ export const api = {
   health: () => request('GET', '/api/health'),
   methods: () => request('GET', '/api/methods'),
   params: () => request('GET', '/api/params'),
+  legsets: (bmMin) => request('GET', `/api/legsets?bm_min=${encodeURIComponent(bmMin)}`),
   maps: () => request('GET', '/api/maps'),
   map: (name) => request('GET', `/api/maps/${encodeURIComponent(name)}`),
   saveMap: (name, map) => request('PUT', `/api/maps/${encodeURIComponent(name)}`, map),

@@ -3,7 +3,8 @@
 // and the map's hover (coordinates, the leg under the cursor).
 import { $, $$ } from './ui.js';
 import { distToSegment } from './mapmodel.js';
-import { legFrame, standProblem, walkProblem, LEGS } from './geom.js';
+import { legFrame, LEGS } from './geom.js';
+import { legset, legsetError } from './legsets.js';
 
 const names = (legs, sep) => legs.map((l) => 'L' + l).join(sep);
 const sorted = (set) => [...set].sort((a, b) => a - b);
@@ -23,27 +24,30 @@ function where(m, verb) {
 
 // Why a set of broken legs cannot walk (docs/model.md §7.4), or null when it can: {set, why},
 // set like "L1+L3", why a clause like "when L2 swings, L4 L5 L6 must hold the body, ...".
-export function walkVerdict(robot, broken, bmMin) {
-  const p = walkProblem(robot, broken, bmMin);
-  if (!p) return null;
-  const set = names(sorted(broken), '+');
-  if (p.working) {
-    return { set, why: `only ${p.working.length} legs work (${names(p.working, ' ')}), and while one of them swings fewer than three are left to hold the body` };
+// `a` is the server's answer for the set (GET /api/legsets, legsets.js): the planner's
+// check_stance says which leg cannot swing, which legs would hold the body, and the best
+// margin they reach; this only puts it in words.
+export function walkVerdict(a) {
+  if (!a || a.walk.possible) return null;
+  const set = names(a.broken, '+');
+  const w = a.walk;
+  if (w.leg === null) {
+    return { set, why: `only ${a.working.length} legs work (${names(a.working, ' ')}), and while one of them swings fewer than three are left to hold the body` };
   }
-  const who = `when L${p.leg} swings, ${names(p.holders, ' ')} must hold the body`;
-  const need = `bm_min ${bmMin} m inside`;
-  if (p.holders.length === 3 && inARow(p.holders) && p.margin < 0) {
-    return { set, why: `${who}, and three neighbouring legs, wherever their feet stand, leave the COG outside their polygon by at least ${Math.abs(p.margin).toFixed(3)} m (it must be ${need}; docs/model.md §7.4)` };
+  const who = `when L${w.leg} swings, ${names(w.holders, ' ')} must hold the body`;
+  const need = `bm_min ${a.bm_min} m inside`;
+  if (w.holders.length === 3 && inARow(w.holders) && w.margin < 0) {
+    return { set, why: `${who}, and three neighbouring legs, wherever their feet stand, leave the COG outside their polygon by at least ${Math.abs(w.margin).toFixed(3)} m (it must be ${need}; docs/model.md §7.4)` };
   }
-  return { set, why: `${who}, and wherever their feet stand in their workspaces (searched on a ${p.grid}x${p.grid} grid over each) they ${where(p.margin, 'leave')} at best, where it must be ${need} (docs/model.md §7.4)` };
+  return { set, why: `${who}, and wherever their feet stand in their workspaces (the planner's search over a grid of each) they ${where(w.margin, 'leave')} at best, where it must be ${need} (docs/model.md §7.4)` };
 }
 
 // The sentence for a set that cannot stand at the start with its legs up (docs/model.md
-// §6.6, `fault_standing` 0), or null.
-export function standVerdict(robot, broken, bmMin) {
-  const p = standProblem(robot, broken, bmMin);
-  if (!p) return null;
-  return `${names(sorted(broken), '+')} cannot stand: with the broken legs up from the start, ${names(p.usable, ' ')} at their nominal footholds ${where(p.margin, 'leave')}, where it must be bm_min ${bmMin} m inside (docs/model.md §6.6). The plan will end at step 0 as stuck.`;
+// §6.6, `fault_standing` 0), or null; `a` as for walkVerdict.
+export function standVerdict(a) {
+  if (!a || a.stand.possible) return null;
+  const m = a.stand.margin === null ? -Infinity : a.stand.margin;
+  return `${names(a.broken, '+')} cannot stand: with the broken legs up from the start, ${names(a.stand.usable, ' ')} at their nominal footholds ${where(m, 'leave')}, where it must be bm_min ${a.bm_min} m inside (docs/model.md §6.6). The plan will end at step 0 as stuck.`;
 }
 
 export function installLegPanel(ctx) {
@@ -79,20 +83,23 @@ export function installLegPanel(ctx) {
       b.setAttribute('aria-pressed', app.broken.has(n) ? 'true' : 'false');
       b.disabled = ctx.run.active;
     }
-    const robot = ctx.currentRobot();
     const bmMin = ctx.methods.value('bm_min');  // the server's default until the user sets one
     const usable = LEGS - app.broken.size;
     const list = names(sorted(app.broken), ', ');
+    // the server's answer for this set (legsets.js); undefined until it has come
+    const a = bmMin !== undefined && app.broken.size ? legset(bmMin, app.broken) : null;
     if (usable === 0) message('Impossible: all six legs are broken. The server will refuse this run.', 'error');
     else if (usable < 3) message(`Impossible: only ${usable} usable leg${usable === 1 ? '' : 's'}: at least three must support the body. The server will refuse this run.`, 'error');
     else if (bmMin === undefined) message('', 'info');  // GET /api/params has not answered: no verdict yet
+    else if (a === undefined && legsetError(bmMin)) message(`Broken: ${list}. What these legs allow is not known: GET /api/legsets failed (${legsetError(bmMin)}).`, 'error');
+    else if (a === undefined) message(`Broken: ${list}. Asking the server what these legs allow…`, 'info');
     else {
       // legs broken at the start stand on the ground (`fault_standing` 1, the extended
       // model) or are up from the first instant (0, the paper): only then can the robot
       // fail to stand at all
       const up = ctx.methods.value('fault_standing') === 0;
-      const stand = up ? standVerdict(robot, app.broken, bmMin) : null;
-      const walk = stand ? null : walkVerdict(robot, app.broken, bmMin);
+      const stand = up ? standVerdict(a) : null;
+      const walk = stand ? null : walkVerdict(a);
       if (stand) message(stand, 'error');
       else if (walk) message(`${walk.set} cannot walk: ${walk.why}. The robot stops where that leg first has to swing.`, 'error');
       else if (app.broken.size) message(`Broken: ${list} (${up ? 'up from the start, never lands' : 'holds the body still while it stands, never lands again once lifted'}).`, 'info');

@@ -1,11 +1,13 @@
 // The server's limits, as the server that serves this page was started with
 // (`GET /api/health` → `limits`, docs/api.md): compare's run slots, the planning-time cap,
-// the parameter caps, how many ended runs the server keeps. Read once at start, never
+// the parameter caps, how many ended runs the server keeps, the map format's limits. Read once at start, never
 // copied into the page. A limit the server did not give is said (in the console and on
 // the page) where it is needed, never replaced by a number of the page's own.
 
-// The ones the page uses.
-export const USED_LIMITS = ['max_active_runs', 'max_time_s', 'max_nodes', 'max_run_threads', 'max_saved_runs'];
+// The ones the page uses: the runs' and the map format's (the map editor's checks,
+// mapmodel.js; the random field's count, mappanel.js).
+export const USED_LIMITS = ['max_active_runs', 'max_time_s', 'max_nodes', 'max_run_threads', 'max_saved_runs',
+  'map_coordinate_limit_m', 'map_max_shapes', 'map_max_polygon_vertices', 'map_max_points', 'map_max_random_count'];
 
 let served = null;
 

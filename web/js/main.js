@@ -27,7 +27,8 @@ import { installPlaybackPanel } from './playbackpanel.js';
 import { installUrlSync } from './urlsync.js';
 import { installShown } from './shown.js';
 import { installGlossary } from './glossary.js';
-import { loadLimits, missingLimitMessage } from './limits.js';
+import { loadLimits, missingLimitMessage, hasLimit, limit } from './limits.js';
+import { loadLegsets, onLegsets } from './legsets.js';
 
 const app = {
   doc: new MapDoc(emptyMap()),
@@ -138,6 +139,8 @@ ctx.runs = installRunPanel(ctx);
 ctx.search = installSearchPanel(ctx);
 ctx.playback = installPlaybackPanel(ctx);
 ctx.url = installUrlSync(ctx);
+// an answer about sets of broken legs came (another bm_min, legsets.js): say it
+onLegsets(() => { ctx.legs.update(); ctx.playback.update(); });
 ctx.shown = installShown(ctx);
 ctx.showTab = showTab;
 app.doc.onChange((reason) => ctx.shown.mapChanged(reason));
@@ -237,8 +240,13 @@ async function init() {
     // server, never copied into the page; a missing one is said, not guessed (limits.js)
     const missing = loadLimits(health);
     if (missing.length) { console.error(missingLimitMessage(missing)); toast(missingLimitMessage(missing), 'error', 15000); }
+    if (hasLimit('map_max_random_count')) $('#random-count').max = String(limit('map_max_random_count'));
+    ctx.mapPanel.updateMapUi();  // the map's checks and counts read the map format's limits
     methods.load(ms, ps);
     compare.renderChoices(ms);
+    // what each set of broken legs allows at the default bm_min (GET /api/legsets): the
+    // legs panel and the replan menu look it up as the legs change
+    if (methods.value('bm_min') !== undefined) await loadLegsets(methods.value('bm_min'));
   } catch (e) {
     ctx.runs.showError(e);
   }

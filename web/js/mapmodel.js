@@ -3,12 +3,15 @@
 // Every edit goes through apply(), which records the previous version; a failed save
 // never touches the document, so nothing drawn is lost.
 
+import { limitOrUndefined, missingLimitMessage } from './limits.js';
+
 export const MAP_FORMAT = 'hexplan.map/1';
 const HISTORY = 200;
-const COORD_LIMIT = 1000;
-const MAX_SHAPES = 1000;
-const MAX_POLY = 1000;
-const MAX_POINTS = 200000;
+// The map format's limits (coordinates, shapes, polygon vertices, footholds) are the
+// server's: GET /api/health `limits.map_*`, the constants its map validation uses
+// (docs/api.md). None is copied here; a check whose limit the server did not give says so
+// (limits.js names it in the console and on the page at start) instead of guessing.
+export const MAP_LIMITS = ['map_coordinate_limit_m', 'map_max_shapes', 'map_max_polygon_vertices', 'map_max_points'];
 
 export function emptyMap(name = 'untitled') {
   return {
@@ -82,11 +85,14 @@ export function describeShape(s) {
 }
 
 // Grid points of the regions minus the holes (regions closed, holes open), as a flat
-// Float64Array [x0, y0, x1, y1, ...]; capped at MAX_POINTS (the server's limit).
+// Float64Array [x0, y0, x1, y1, ...]; capped at the server's limits.map_max_points. With
+// regions and no such limit served, none are resolved: {missing} names the limit.
 export function regionPoints(map) {
   const res = map.resolution > 0 ? map.resolution : 0.1;
   const out = [];
   let over = false;
+  const MAX_POINTS = limitOrUndefined('map_max_points');
+  if (map.regions.length && MAX_POINTS === undefined) return { xy: new Float64Array(0), over: false, missing: 'map_max_points' };
   const seen = new Set();
   for (const r of map.regions) {
     const [x0, y0, x1, y1] = shapeBBox(r);
@@ -118,6 +124,8 @@ export function validateMap(m) {
   if (!b || ![b.xmin, b.xmax, b.ymin, b.ymax].every(fin)) return 'map.bounds: every bound must be a finite number';
   if (!(b.xmin < b.xmax)) return 'map.bounds.xmax: must be greater than xmin';
   if (!(b.ymin < b.ymax)) return 'map.bounds.ymax: must be greater than ymin';
+  const COORD_LIMIT = limitOrUndefined('map_coordinate_limit_m');
+  if (COORD_LIMIT === undefined) return missingLimitMessage('map_coordinate_limit_m');
   if ([b.xmin, b.xmax, b.ymin, b.ymax].some((v) => Math.abs(v) > COORD_LIMIT)) return `map.bounds: coordinates must lie within ±${COORD_LIMIT} m`;
   const inB = (x, y) => x >= b.xmin && x <= b.xmax && y >= b.ymin && y <= b.ymax;
   if (!fin(m.start.x) || !fin(m.start.y)) return 'map.start: must be finite';
@@ -126,17 +134,23 @@ export function validateMap(m) {
   if (!inB(m.goal.x, m.goal.y)) return 'map.goal: lies outside the bounds';
   if (Math.hypot(m.goal.x - m.start.x, m.goal.y - m.start.y) < 0.01) return 'map.goal: must be at least 0.01 m from the start';
   if (!(m.resolution > 0)) return 'map.resolution: must be positive';
+  const MAX_POINTS = limitOrUndefined('map_max_points');
+  if (m.points.length && MAX_POINTS === undefined) return missingLimitMessage('map_max_points');
   if (m.points.length > MAX_POINTS) return `map.points: holds more than ${MAX_POINTS} points`;
   for (let i = 0; i < m.points.length; i++) {
     const p = m.points[i];
     if (!fin(p[0]) || !fin(p[1])) return `map.points[${i}]: must be a finite point`;
     if (!inB(p[0], p[1])) return `map.points[${i}]: lies outside the bounds`;
   }
+  const MAX_SHAPES = limitOrUndefined('map_max_shapes');
+  const MAX_POLY = limitOrUndefined('map_max_polygon_vertices');
   for (const key of ['regions', 'holes']) {
+    if (m[key].length && MAX_SHAPES === undefined) return missingLimitMessage('map_max_shapes');
     if (m[key].length > MAX_SHAPES) return `map.${key}: holds more than ${MAX_SHAPES} shapes`;
     for (let i = 0; i < m[key].length; i++) {
       const s = m[key][i], f = `map.${key}[${i}]`;
       if (s.shape === 'rect' && !(s.min[0] <= s.max[0] && s.min[1] <= s.max[1])) return `${f}.max: must not be below min`;
+      if (s.shape === 'polygon' && MAX_POLY === undefined) return missingLimitMessage('map_max_polygon_vertices');
       if (s.shape === 'polygon' && (s.vertices.length < 3 || s.vertices.length > MAX_POLY)) return `${f}.vertices: must be an array of 3 to ${MAX_POLY} points`;
       if (s.shape === 'circle' && !(s.radius > 0)) return `${f}.radius: must be positive`;
     }
@@ -268,6 +282,8 @@ export class MapDoc {
   terrain() {
     if (!this._terrain || this._terrain.version !== this.version) {
       const r = regionPoints(this.map);
+      // not kept while a limit it needs is missing (the server's answer may still come)
+      if (r.missing) return { version: this.version, grid: r.xy, over: r.over, missing: r.missing };
       this._terrain = { version: this.version, grid: r.xy, over: r.over };
     }
     return this._terrain;

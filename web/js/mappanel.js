@@ -4,10 +4,9 @@
 import { api } from './api.js';
 import { $, $$, toast, download } from './ui.js';
 import { emptyMap, validateMap, validName, describeShape } from './mapmodel.js';
+import { limitOrUndefined, missingLimitMessage } from './limits.js';
 
 export const DEFAULT_MAP = 'hole';
-// The server's random-field limit (docs/api.md, POST /api/maps/random).
-const MAX_RANDOM = 100000;
 
 export function installMapPanel(ctx) {
   const { app, view } = ctx;
@@ -158,6 +157,9 @@ export function installMapPanel(ctx) {
 
   async function randomField() {
     const count = Number($('#random-count').value), seed = Number($('#random-seed').value);
+    // the server's random-field limit (GET /api/health limits.map_max_random_count)
+    const MAX_RANDOM = limitOrUndefined('map_max_random_count');
+    if (MAX_RANDOM === undefined) { toast(`Random field: ${missingLimitMessage('map_max_random_count')}`, 'error'); return; }
     if (!Number.isInteger(count) || count < 0 || count > MAX_RANDOM) { toast(`Random field: count must be a whole number in [0, ${MAX_RANDOM}].`, 'error'); return; }
     if (!Number.isInteger(seed) || seed < 0) { toast('Random field: seed must be a whole number >= 0.', 'error'); return; }
     try {
@@ -193,7 +195,7 @@ export function installMapPanel(ctx) {
   function updateMapUi() {
     const c = doc.counts();
     const m = doc.map;
-    $('#map-stats').textContent = `${c.points} listed point${c.points === 1 ? '' : 's'}${m.random ? ` (random field ${m.random.count}, seed ${m.random.seed})` : ''}, ${c.regions} region${c.regions === 1 ? '' : 's'} (${c.gridPoints} grid points at ${m.resolution} m), ${c.holes} hole${c.holes === 1 ? '' : 's'}`;
+    $('#map-stats').textContent = `${c.points} listed point${c.points === 1 ? '' : 's'}${m.random ? ` (random field ${m.random.count}, seed ${m.random.seed})` : ''}, ${c.regions} region${c.regions === 1 ? '' : 's'} (${doc.terrain().missing ? `grid points not resolved: the server did not give limits.${doc.terrain().missing}` : `${c.gridPoints} grid points at ${m.resolution} m`}), ${c.holes} hole${c.holes === 1 ? '' : 's'}`;
     $('#map-description').textContent = m.description || '';
     const list = $('#shape-list');
     list.innerHTML = '';

@@ -3,6 +3,7 @@
 import { $, fmt, setDisabled } from './ui.js';
 import { poseAt } from './playback.js';
 import { walkVerdict } from './legpanel.js';
+import { legset } from './legsets.js';
 
 export function installPlaybackPanel(ctx) {
   const { app, view, player, gait } = ctx;
@@ -36,20 +37,25 @@ export function installPlaybackPanel(ctx) {
     setWarning(ended && n > 0 && legs.length ? Math.round(player.t) : -1);
   }
 
-  // The warning beside the menu, before the user presses replan: the leg chosen, with the
-  // legs already broken at step k, makes a set that cannot walk (docs/model.md §7.4).
-  // Recomputed only when the run, the step, the set or bm_min changes (update runs on
-  // every frame).
+  // The warning beside the menu, before the user presses replan: the leg the user picked,
+  // with the legs already broken at step k, makes a set that cannot walk (docs/model.md
+  // §7.4; the server's answer, legsets.js). Only for a leg the user picked in the menu: the
+  // leg the menu merely starts on is no choice of theirs, so it warns of nothing (picked
+  // is reset when the menu is rebuilt for another run or set of legs). Recomputed only when
+  // the run, the step, the set, the pick or bm_min changes, or the server's answer comes
+  // (update runs on every frame).
+  let picked = false;
   function setWarning(k) {
     const el = $('#replan-warning');
     const leg = Number($('#replan-leg').value);
     const bmMin = ctx.methods.value('bm_min');  // the server's default until the user sets one
     if (bmMin === undefined) return;  // GET /api/params has not answered: no verdict yet
-    const broken = k >= 0 && leg >= 1 && leg <= 6 ? brokenAt(ctx.run.plan, k) : null;
-    const key = broken ? `${ctx.run.run.id}|${k}|${[...broken].sort().join(',')}|${leg}|${bmMin}` : '';
+    const broken = picked && k >= 0 && leg >= 1 && leg <= 6 ? brokenAt(ctx.run.plan, k) : null;
+    const a = broken ? legset(bmMin, new Set([...broken, leg])) : null;
+    const key = broken ? `${ctx.run.run.id}|${k}|${[...broken].sort().join(',')}|${leg}|${bmMin}|${a ? 1 : 0}` : '';
     if (el.dataset.key === key) return;
     el.dataset.key = key;
-    const v = broken ? walkVerdict(ctx.currentRobot(), new Set([...broken, leg]), bmMin) : null;
+    const v = walkVerdict(a);
     el.textContent = v ? `Breaking L${leg} at step ${k} leaves ${v.set} broken, which cannot walk: ${v.why}. The robot stops where that leg first has to swing.` : '';
     el.hidden = !v;
     $('#replan-leg').classList.toggle('warn', !!v);
@@ -77,9 +83,11 @@ export function installPlaybackPanel(ctx) {
   // selected leg stays selected while it is offered, else the first offered one is.
   function setLegMenu(legs) {
     const sel = $('#replan-leg');
-    const key = legs === null ? 'all' : legs.join(',');
+    const run = ctx.run.run ? ctx.run.run.id : '';
+    const key = `${run}|${legs === null ? 'all' : legs.join(',')}`;
     if (sel.dataset.legs === key) return;
     sel.dataset.legs = key;
+    picked = false;  // another run or set of legs: the leg shown is not the user's pick
     const keep = Number(sel.value) || 3;
     const offered = legs === null ? [1, 2, 3, 4, 5, 6] : legs;
     sel.replaceChildren(...offered.map((l) => new Option(`L${l}`, String(l))));
@@ -125,7 +133,7 @@ export function installPlaybackPanel(ctx) {
     $('#playback').addEventListener('input', (e) => { app.followLive = false; player.pause(); player.seek(Number(e.target.value)); });
     $('#playback').addEventListener('change', () => ctx.url.save());
     $('#replan').addEventListener('click', replan);
-    $('#replan-leg').addEventListener('change', update);
+    $('#replan-leg').addEventListener('change', () => { picked = true; update(); });
     $('#speed').addEventListener('change', (e) => { player.speed = Number(e.target.value); });
   }
 

@@ -109,3 +109,57 @@ test('adjacent legs: cannot walk on the extended model, cannot even stand with t
     await app.close();
   }
 });
+
+// The replan menu warns about the leg the user picks, not about the leg it merely starts
+// on: with L5 broken, the menu opens on a leg (L3 at first, L1 once L1 was the pick of an
+// earlier run) whose pair with L5 cannot walk, and nothing is said, in red or otherwise,
+// until the user picks a leg. Picking L1 then says L1+L5 cannot walk (L1 and L5 are not
+// opposite: 5 - 1 != 3), picking L2 (opposite L5) says nothing.
+test('the replan menu warns only once the user picks the leg', async () => {
+  const app = await openApp('map=flat&method=free-gait&seed=1&broken=5');
+  try {
+    const { page, errors } = app;
+    const warning = page.getByTestId('replan-warning');
+    const menuWarns = () => page.evaluate(() => document.querySelector('#replan-leg').classList.contains('warn'));
+    const runToEnd = async (oldId) => {
+      await page.getByTestId('run-button').click();
+      return waitState(page, (st, id) => st.status === 'finished' && st.run && st.run.id !== id && st.run.result && st.playback.steps > 0, oldId, 90000);
+    };
+    let s = await runToEnd(null);
+    assert.ok(s.playback.steps > 3, `the plan has ${s.playback.steps} steps`);
+    const k = 3;
+    await goToStep(page, k);
+    const opened = Number(await page.inputValue('#replan-leg'));
+    assert.ok(opened !== 5 && opened !== 2, `the menu opens on L${opened}, a leg that makes a pair with L5 that cannot walk`);
+    await page.waitForTimeout(300);
+    assert.equal(await warning.isHidden(), true, 'no warning before the user picks a leg');
+    assert.equal((await warning.textContent()).trim(), '');
+    assert.equal(await menuWarns(), false, 'the menu is not marked red before a pick');
+
+    // the user picks L1: now the warning, naming L1+L5
+    await page.selectOption('#replan-leg', '1');
+    await warning.waitFor({ state: 'visible', timeout: 5000 });
+    const text = await warning.textContent();
+    assert.ok(text.startsWith(`Breaking L1 at step ${k} leaves L1+L5 broken, which cannot walk: `), text);
+    assert.equal(await menuWarns(), true);
+    // L2 with L5 is an opposite pair: it walks, nothing to say
+    await page.selectOption('#replan-leg', '2');
+    await warning.waitFor({ state: 'hidden', timeout: 5000 });
+    await page.selectOption('#replan-leg', '1');
+    await warning.waitFor({ state: 'visible', timeout: 5000 });
+
+    // another run: the menu stays on L1, but that is no pick for this plan yet
+    s = await runToEnd(s.run.id);
+    await goToStep(page, k);
+    assert.equal(await page.inputValue('#replan-leg'), '1', 'the menu opens on L1');
+    await page.waitForTimeout(300);
+    assert.equal(await warning.isHidden(), true, 'no "L1+L5 cannot walk" before the user picks');
+    assert.equal(await menuWarns(), false);
+    await page.selectOption('#replan-leg', '1');
+    await warning.waitFor({ state: 'visible', timeout: 5000 });
+    assert.ok((await warning.textContent()).includes('leaves L1+L5 broken, which cannot walk'));
+    assert.deepEqual(errors, []);
+  } finally {
+    await app.close();
+  }
+});

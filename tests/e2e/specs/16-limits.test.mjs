@@ -129,3 +129,75 @@ test('a limit missing from GET /api/health is said, and compare does not guess i
     await app.close();
   }
 });
+
+// The map format's limits (coordinates, shapes, polygon vertices, footholds, the random
+// field's count) are the server's too: GET /api/health `limits.map_*`, the numbers its map
+// validation uses. The editor checks a map by the served numbers before it saves (so a
+// lowered one refuses what the page's old copies allowed), and with one missing it says
+// which, in the console and on the page, and does not save rather than guess.
+const MAP_LIMITS = ['map_coordinate_limit_m', 'map_max_shapes', 'map_max_polygon_vertices', 'map_max_points', 'map_max_random_count'];
+
+async function saveAs(page, name) {
+  await page.fill('#map-name', name);
+  await page.click('#save-map');
+  await page.waitForFunction(() => /Not saved|Saved/.test(document.querySelector('#toast').textContent));
+  return page.textContent('#toast');
+}
+
+test('the map editor checks maps by the map limits the server serves', async () => {
+  const NAME = `lim-${Date.now().toString(36)}`;
+  const app = await openApp('map=hole&method=tripod');
+  try {
+    const { page } = app;
+    const served = (await api('GET', '/api/health')).body.limits;
+    for (const k of MAP_LIMITS) assert.equal(typeof served[k], 'number', `limits.${k}`);
+    assert.deepEqual((await page.evaluate(() => window.hexplan.state)).limits, served);
+    // the random field's count input takes the served cap as its maximum
+    assert.equal(await page.getAttribute('#random-count', 'max'), String(served.map_max_random_count));
+    // hole: bounds x -2..10.5, one region and one hole. With the served limits lowered just
+    // below what the map holds, each is refused naming the served number; nothing is saved.
+    const hole = (await api('GET', '/api/maps/hole')).body;
+    const reach = Math.max(...['xmin', 'xmax', 'ymin', 'ymax'].map((k) => Math.abs(hole.bounds[k])));
+    const shapes = Math.max(hole.regions.length, hole.holes.length);
+    const cases = [
+      [{ map_coordinate_limit_m: reach - 0.5 }, `map.bounds: coordinates must lie within ±${reach - 0.5} m`],
+      [{ map_max_shapes: shapes - 1 }, `holds more than ${shapes - 1} shapes`],
+    ];
+    for (const [lowered, message] of cases) {
+      await withHealth(page, (h) => ({ ...h, limits: { ...h.limits, ...lowered } }));
+      const text = await saveAs(page, NAME);
+      assert.ok(text.includes(`Not saved: `) && text.includes(message), `${JSON.stringify(lowered)}: ${text}`);
+      assert.equal((await api('GET', `/api/maps/${NAME}`)).status, 404, 'not saved');
+    }
+    // with the served limits as they are, the same map saves
+    await page.unroute('**/api/health');
+    await page.reload();
+    await waitReady(page);
+    assert.match(await saveAs(page, NAME), /Saved/);
+    assert.equal((await api('GET', `/api/maps/${NAME}`)).status, 200);
+  } finally {
+    await app.close();
+    await api('DELETE', `/api/maps/${NAME}`);
+  }
+});
+
+test('a map limit missing from GET /api/health is said, and the editor does not guess it', async () => {
+  const NAME = `nolim-${Date.now().toString(36)}`;
+  const app = await openApp('map=hole&method=tripod', { allowErrors: [/did not give limits\.map_max_shapes, limits\.map_max_random_count/] });
+  try {
+    const { page, errors } = app;
+    await withHealth(page, (h) => { const l = { ...h.limits }; delete l.map_max_shapes; delete l.map_max_random_count; return { ...h, limits: l }; });
+    assert.ok(errors.some((e) => /console\.error: The server did not give limits\.map_max_shapes, limits\.map_max_random_count \(GET \/api\/health\)/.test(e)), errors.join('\n'));
+    // hole has shapes: the check that needs the missing limit says so, and nothing is saved
+    const text = await saveAs(page, NAME);
+    assert.match(text, /Not saved: The server did not give limits\.map_max_shapes \(GET \/api\/health\): the page does not guess it/);
+    assert.equal((await api('GET', `/api/maps/${NAME}`)).status, 404);
+    // the random field's count has no maximum of the page's own, and Generate says why not
+    assert.equal(await page.getAttribute('#random-count', 'max'), null);
+    await page.locator('#random-go').dispatchEvent('click');
+    await page.waitForFunction(() => /Random field: The server did not give limits\.map_max_random_count/.test(document.querySelector('#toast').textContent));
+  } finally {
+    await app.close();
+    await api('DELETE', `/api/maps/${NAME}`);
+  }
+});
