@@ -25,8 +25,9 @@ bool TransitionModel::is_null(const HexState& from, const HexState& to) const {
 namespace {
 // The expert's support-state score at y for its rule 1 (docs/model.md §8.2): the largest
 // advance MS_s cos h among the feasible support states that advance >= progress_eps (0 when
-// none does), and whether y is alive: some support state advances, or one lifts y's working
-// ground leg of least KM (the leg the walk needs to swing next; lower number on ties).
+// none does), and whether y is alive: each next leg to swing (a working ground leg within
+// progress_eps of the least KM: the walk needs to swing it next) can be lifted by a feasible
+// support state (with four working feet, also after one sway).
 struct NextStep {
   double advance = 0;
   bool alive = false;
@@ -40,14 +41,12 @@ NextStep next_step_at(const TransitionModel& model, const HexState& y, std::vect
   for (const SupportOption& o : options) {
     const double adv = o.max_step * std::cos(o.heading);
     if (adv < p.progress_eps) continue;
-    r.alive = true;
     const double f = p.w_step * adv + p.w_margin * o.cog_margin;
     if (f > best) {
       best = f;
       r.advance = adv;
     }
   }
-  r.alive = false;
   std::array<double, kLegs> km;
   double least = std::numeric_limits<double>::infinity();
   for (int i = 0; i < kLegs; ++i) {
@@ -57,10 +56,16 @@ NextStep next_step_at(const TransitionModel& model, const HexState& y, std::vect
     least = std::min(least, km[i]);
   }
   r.alive = true;
+  // With four working feet on the ground (and no broken one) no stance lets each lift, and a
+  // next leg is lifted after a sway with all four down: it is alive when it can be lifted
+  // now or after one (§7.5, lift_reachable).
+  const LegMask ground = y.contact();
+  const bool four = model.swing_reach_applies(y) && !(ground & y.broken) && leg_count(ground) == 4;
   for (int i = 0; i < kLegs; ++i) {
     if (!(km[i] <= least + p.progress_eps)) continue;  // a next leg to swing
     bool liftable = false;
     for (const SupportOption& o : options) liftable = liftable || !has_leg(o.support, i);
+    if (!liftable && four) liftable = model.lift_reachable(y, i);
     r.alive = r.alive && liftable;
   }
   return r;
@@ -83,8 +88,13 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
   // §7.5 (five working feet on the ground): the foot is put down only where every working
   // leg can then be lifted; where some cannot be now, that move is offered whatever it
   // scores against j's foothold now.
-  const bool restore = model.swing_reach_applies(x) && leg_count(static_cast<LegMask>(ground & ~x.broken)) >= 5;
-  const bool stuck_now = restore && !model.every_leg_liftable(x);
+  // With four working feet (and no broken leg down): the same for R alone, which must be
+  // lift-reachable (now or after one sway, lift_reachable).
+  const int working_ground = leg_count(static_cast<LegMask>(ground & ~x.broken));
+  const bool applies = model.swing_reach_applies(x);
+  const bool restore5 = applies && working_ground >= 5;
+  const bool restore4 = applies && working_ground == 4 && !(ground & x.broken);
+  const bool stuck5 = restore5 && !model.every_leg_liftable(x);
   for (const SupportOption& o : options) {
     const LegMask swing = static_cast<LegMask>(ground & ~o.support);
     if (leg_count(swing) != 1 || (swing & x.broken)) continue;
@@ -94,6 +104,11 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
     for (int i = 0; i < kLegs; ++i)
       if (i != j && has_leg(ground, i) && !has_leg(x.broken, i) && (r < 0 || km[i] < km[r])) r = i;
     if (r < 0) continue;
+    const bool restore = restore5 || restore4;
+    const bool stuck_now = restore5 ? stuck5 : restore4 && !model.lift_reachable(x, r);
+    auto restores = [&](FootholdId id) {
+      return restore5 ? model.every_leg_liftable(x, j, id) : model.lift_reachable(x, r, j, id);
+    };
     std::array<Vec2, kLegs> pts;
     int n = 0;
     for (int i = 0; i < kLegs; ++i)
@@ -121,7 +136,7 @@ void next_lift_placements(const TransitionModel& model, const HexState& x, const
         best = sc;
         best_id = id;
       }
-      if (restore && sc > best_restoring_score && model.every_leg_liftable(x, j, id)) {
+      if (restore && sc > best_restoring_score && restores(id)) {
         best_restoring_score = sc;
         best_restoring = id;
       }

@@ -3,8 +3,11 @@
 // could only be lifted by moves the model does not have.
 #include "gait/transition.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace hexplan {
 
@@ -58,10 +61,70 @@ bool TransitionModel::every_leg_can_swing(const HexState& z) const {
   return can;
 }
 
+bool TransitionModel::lift_reachable(const HexState& z, int r, int j, FootholdId at) const {
+  // The ground feet (j standing at `at`), their legs, and r's place among them.
+  const LegMask ground = z.contact();
+  const double need = params_.bm_min - kMarginTolerance;
+  std::array<int, kLegs> legs;
+  std::array<Vec2, kLegs> p;
+  int n = 0;
+  for (int i = 0; i < kLegs; ++i)
+    if (has_leg(ground, i)) {
+      legs[n] = i;
+      p[n++] = terrain_.foothold(i == j ? at : z.foot[i]);
+    }
+  // The polygon of the others, counter-clockwise: per edge the COG's signed distance d
+  // (positive inside) and the unit edge direction e; along a body move u, d changes by
+  // cross(e, u) per metre.
+  std::array<Vec2, kLegs> rest;
+  int m = 0;
+  for (int k = 0; k < n; ++k)
+    if (legs[k] != r) rest[m++] = p[k];
+  const ConvexPolygon hull = convex_hull(rest.data(), m);
+  if (hull.degenerate()) return false;
+  std::array<double, ConvexPolygon::kCapacity> d;
+  std::array<Vec2, ConvexPolygon::kCapacity> e;
+  double now = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < hull.size(); ++k) {
+    const Vec2 edge = hull[(k + 1) % hull.size()] - hull[k];
+    e[k] = edge / edge.norm();
+    d[k] = cross(e[k], z.body - hull[k]);
+    now = std::min(now, d[k]);
+  }
+  if (now >= need) return true;
+  // One sway: along a heading of H, up to where the first ground foot leaves its workspace.
+  const Vec2 md = motion_direction(z.body);
+  for (std::size_t h = 0; h < headings_.size(); ++h) {
+    const double ch = std::cos(headings_[h]), sh = std::sin(headings_[h]);
+    const Vec2 u(ch * md.x() - sh * md.y(), sh * md.x() + ch * md.y());
+    double limit = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < n; ++k) limit = std::min(limit, workspace(legs[k], z.body).exit_distance(p[k], -u));
+    if (!(limit >= params_.progress_eps)) continue;
+    // The margin along the move, min_k (d_k + l c_k), is concave in l: its largest value on
+    // [0, limit] is at an end or where two edges' lines cross.
+    std::array<double, ConvexPolygon::kCapacity> c;
+    for (int k = 0; k < hull.size(); ++k) c[k] = cross(e[k], u);
+    auto margin_at = [&](double l) {
+      double v = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < hull.size(); ++k) v = std::min(v, d[k] + l * c[k]);
+      return v;
+    };
+    if (margin_at(limit) >= need) return true;
+    for (int a = 0; a < hull.size(); ++a)
+      for (int b = a + 1; b < hull.size(); ++b) {
+        if (std::abs(c[a] - c[b]) < 1e-12) continue;
+        const double l = (d[b] - d[a]) / (c[a] - c[b]);
+        if (l > 0 && l < limit && margin_at(l) >= need) return true;
+      }
+  }
+  return false;
+}
+
 bool TransitionModel::every_leg_can_swing_uncached(const HexState& z) const {
   // With four working feet on the ground no stance lets each of them lift (the four
-  // triangles of three of them meet only on the diagonals): such a walk alternates a sway
-  // and a lift, which this test does not model, so it asks nothing of it (§7.5).
+  // triangles of three of them meet only on the diagonals): that walk alternates a sway and
+  // a lift, and the test asks nothing of it (§7.5). Its own question, lift_reachable, is
+  // asked where the walk chooses: the re-placement towards the next lift, the free gait.
   const LegMask ground = z.contact();
   const LegMask working = static_cast<LegMask>(ground & ~z.broken);
   if (leg_count(working) < 5) return true;

@@ -214,6 +214,12 @@ public:
   // Whether every working leg on the ground at z can be lifted now: the other ground feet
   // hold the COG at SM >= BM_min. With j >= 0, as if leg j stood on foothold `at` instead.
   bool every_leg_liftable(const HexState& z, int j = -1, FootholdId at = kNoFoothold) const;
+  // Whether ground leg r of z can be lifted now or after one body move with every ground foot
+  // kept down (a sway along a heading of H, within every ground foot's workspace): somewhere
+  // on it the other ground feet hold the COG at SM >= BM_min. With j >= 0, as if leg j stood
+  // on foothold `at` instead. The four-foot walk's question (§7.5): with four working feet on
+  // the ground no stance lets each lift, and the walk alternates a sway and a lift.
+  bool lift_reachable(const HexState& z, int r, int j = -1, FootholdId at = kNoFoothold) const;
   // Whether the §7.5 constraint is on at x: body sway and re-placements on, and a leg broken.
   bool swing_reach_applies(const HexState& x) const;
   // Whether a transition x -> y keeps §7.5: y can swing every leg, or x could not (a fault
