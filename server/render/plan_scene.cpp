@@ -65,14 +65,10 @@ LegPaint leg_paint(const Plan& plan, int step) {
   const StateRecord& s = plan.states[static_cast<std::size_t>(step)];
   const LegMask up = static_cast<LegMask>(s.fault | (kAllLegs & ~s.contact));
   LegPaint p;
-  for (int leg = 0; leg < kLegs; ++leg) {
-    const int at = plan.faults.step[static_cast<std::size_t>(leg)];
-    const bool broken_here = has_leg(plan.broken, leg) || at == 0 || (at != FaultSchedule::kNever && at <= step && has_leg(up, leg));
-    if (broken_here)
-      p.broken |= leg_bit(leg);
-    else if (has_leg(up, leg))
-      p.held |= leg_bit(leg);
-  }
+  // broken from the start, or broken by `step` and up (a leg broken mid-walk still carries
+  // load until it is lifted)
+  p.broken = static_cast<LegMask>(plan.broken | plan.faults.at(0) | (plan.faults.at(step) & up));
+  p.held = static_cast<LegMask>(up & ~p.broken);
   return p;
 }
 

@@ -47,7 +47,6 @@ constexpr Rgba sector = rgb(46, 139, 87);
 constexpr Rgba body = rgb(72, 84, 110);
 constexpr Rgba leg = rgb(40, 44, 52);
 constexpr Rgba fault = rgb(214, 39, 40);      // a broken leg
-constexpr Rgba held = rgb(158, 158, 158);     // a healthy leg held up for want of a foothold (the gait chart's grey)
 constexpr Rgba cog = rgb(200, 0, 200);
 constexpr Rgba goal = rgb(0, 150, 60);
 // Gait chart (paper Fig. 13)
@@ -55,6 +54,7 @@ constexpr Rgba gait_support = rgb(245, 200, 0);
 constexpr Rgba gait_swing = rgb(20, 20, 20);
 constexpr Rgba gait_fault = rgb(214, 39, 40);  // broken and up (the page's #d32f2f family)
 constexpr Rgba gait_held = rgb(158, 158, 158);  // held up for want of a foothold: grey, as on the page (#9e9e9e)
+constexpr Rgba held = gait_held;  // the views' held-up leg: the gait chart's grey
 }  // namespace colors
 
 // One colour per series (method) in charts: the ten "tab10" colours, distinguishable and

@@ -142,8 +142,10 @@ void draw_robot(Mesh& mesh, const Plan& plan, int step) {
   for (int leg = 0; leg < kLegs; ++leg) {
     const LegPose p = leg_pose(plan, robot, s, leg);
     // as the page and the gait chart: broken red, held up for want of a foothold grey
-    const Rgba mark = has_leg(paint.broken, leg) ? colors::fault : has_leg(paint.held, leg) ? colors::held : kJoint3d;
-    const Rgba link = has_leg(paint.broken, leg) ? colors::fault : has_leg(paint.held, leg) ? colors::held : kLeg3d;
+    const auto painted = [&](Rgba working) {
+      return has_leg(paint.broken, leg) ? colors::fault : has_leg(paint.held, leg) ? colors::held : working;
+    };
+    const Rgba mark = painted(kJoint3d), link = painted(kLeg3d);
     mesh.cylinder(p.hip, p.coxa_end, 0.035, link);    // coxa
     mesh.cylinder(p.coxa_end, p.knee, 0.032, link);   // thigh
     mesh.cylinder(p.knee, p.foot, 0.024, link);       // shank
