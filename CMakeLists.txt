@@ -54,6 +54,11 @@ set(HEXPLAN_BUILD_ROOT "${CMAKE_BINARY_DIR}")
 # compile CPU of one unit per file (README, "Performance"). The test suites build file by
 # file. -DHEXPLAN_UNITY=OFF builds every file alone.
 option(HEXPLAN_UNITY "Unity build of the libraries and the hexplan binary" ON)
+# A static library's objects need no other library built first (only headers, and the
+# commit header, which hexplan_cli names by add_dependencies): without this the Makefile
+# generator built the libraries one after the other, one core idle for much of the time
+# (hexplan from scratch 97.8 s wall, 73.3 s with it; README, "Performance").
+set(CMAKE_OPTIMIZE_DEPENDENCIES ON)  # CMake 3.19 and later (Debian 12: 3.25)
 set(CMAKE_UNITY_BUILD ${HEXPLAN_UNITY})
 add_subdirectory(planner)
 add_subdirectory(server)
