@@ -13,9 +13,10 @@ public:
 
   HexDomain(const TransitionModel& model, RolloutPolicy policy) : model_(model), policy_(policy) {}
 
-  // The action space as listed (some landings left to do), and its completion.
+  // The action space as listed (some landings and §7.5's check left to do), and its
+  // completion: false when the completed action is not in the action space (§7.5 refuses it).
   void successors(const State& x, std::vector<State>& out) const { model_.list_successors(x, out); }
-  void realize(const State& parent, State& s) const { model_.land_listed(parent, s); }
+  bool realize(const State& parent, State& s) const { return model_.admit_listed(parent, s); }
   bool rollout_step(const State& x, Rng& rng, State& next) const {
     return policy_ == RolloutPolicy::Expert ? model_.expert_step(x, next) : model_.random_step(x, rng, next);
   }

@@ -175,7 +175,10 @@ void expert_candidates(const TransitionModel& model, const HexState& x, std::vec
 
 void TransitionModel::successors(const HexState& x, std::vector<HexState>& out) const {
   list_successors(x, out);
-  for (HexState& y : out) land_listed(x, y);
+  std::size_t n = 0;
+  for (HexState& y : out)
+    if (admit_listed(x, y)) out[n++] = y;
+  out.resize(n);
 }
 
 void TransitionModel::land_listed(const HexState& x, HexState& y) const {
@@ -234,16 +237,14 @@ void TransitionModel::list_successors(const HexState& x, std::vector<HexState>& 
     std::vector<FootholdId> ids;
     next_lift_placements(*this, x, options, out, ids);
   }
+  // §7.5's constraint needs the feet: admit_listed applies it to each action it lands.
+}
+
+bool TransitionModel::admit_listed(const HexState& x, HexState& y) const {
+  land_listed(x, y);
   // Every working leg can swing again (§7.5): from a state that can, no action enters one
-  // that cannot. The check needs the feet, so every listed action is landed first.
-  if (swing_reach_applies(x) && every_leg_can_swing(x)) {
-    std::size_t n = 0;
-    for (HexState& y : out) {
-      land_listed(x, y);
-      if (every_leg_can_swing(y)) out[n++] = y;
-    }
-    out.resize(n);
-  }
+  // that cannot (both answers are memoised, so asking again for x is cheap).
+  return !swing_reach_applies(x) || !every_leg_can_swing(x) || every_leg_can_swing(y);
 }
 
 bool TransitionModel::is_better_placement(const HexState& x, const HexState& y, LegMask s) const {

@@ -166,12 +166,17 @@ public:
   // The MCTS action space (docs/model.md §8.4; with re-placement moves, §7.2): every feasible s, l in step_options(MS_s), the chosen
   // foothold combinations, null actions removed; deterministic order.
   void successors(const HexState& x, std::vector<HexState>& out) const;
-  // The same list, in the same order, with the landings known to succeed left to do: an
-  // action whose body moves >= progress_eps (never null), with one combination asked for
-  // and no two swing legs whose workspaces can share a foothold (so some combination is
-  // distinct) is listed unlanded. land_listed(x, y) then completes y exactly as successors
-  // would have: a search that tries few of a node's actions lands only those.
+  // The same list, in the same order, with the landings known to succeed left to do and
+  // §7.5's constraint not yet applied: an action whose body moves >= progress_eps (never
+  // null), with one combination asked for and no two swing legs whose workspaces can share
+  // a foothold (so some combination is distinct) is listed unlanded. admit_listed(x, y)
+  // then completes y exactly as successors would have and says whether successors keeps
+  // it (false: §7.5 refuses it): a search that tries few of a node's actions lands and
+  // checks only those. successors(x) is list_successors(x) with admit_listed applied to
+  // every entry, refused ones dropped.
   void list_successors(const HexState& x, std::vector<HexState>& out) const;
+  bool admit_listed(const HexState& x, HexState& y) const;
+  // Completes a listed y (its feet), with no constraint applied.
   void land_listed(const HexState& x, HexState& y) const;
   // land()'s window threshold for `leg` (m): its next landing (not answered by the memo)
   // reads first only the footholds whose KM can reach it (0: the whole workspace). Set

@@ -50,7 +50,11 @@ public:
     std::vector<std::uint32_t> evaluate;  // nodes the evaluation scores, in order
     std::uint32_t horizon = kNoNode;      // standard MCTS: a new node SH ahead of the root (or at the goal)
     std::vector<Evaluation> evaluations;  // one per node of `evaluate`
+    // The expansion found the selected node's untried actions all refused (D::realize) and
+    // the node, now fully expanded, has children: the iteration selects again from the root.
+    bool reselect = false;
     void clear() {
+      reselect = false;
       path.clear();
       ucb.clear();
       fresh.clear();
@@ -122,9 +126,15 @@ public:
     if (this->finished()) return;
     s_.decision->begin(*this);
     ++this->iterations_;
-    it_.clear();
-    s_.tree_policy->select(*this, it_);
-    s_.expansion->expand(*this, it_);
+    // A selection that meets a node whose last untried actions are all refused fully
+    // expands that node and selects again (at most once per node of the tree), so that
+    // every iteration is spent on an admitted action, as if the refused ones had never
+    // been listed.
+    do {
+      it_.clear();
+      s_.tree_policy->select(*this, it_);
+      s_.expansion->expand(*this, it_);
+    } while (it_.reselect);
     if (s_.commit_goal_at_once)
       for (std::uint32_t c : it_.fresh)
         if (this->domain_.at_goal(this->tree_[c].state)) return commit_goal(c);
@@ -183,6 +193,23 @@ public:
     }
     tree.pending(n) = scratch_;
     return true;
+  }
+  // Whether n has an action: a child, or an untried successor that the domain admits once
+  // completed (D::realize; the listing may hold actions that a constraint refuses). The
+  // untried ones are checked from the back: refused ones are dropped, the first admitted
+  // one stays untried (completed). False marks n a dead end.
+  bool has_action(std::uint32_t n) {
+    auto& tree = tree_;
+    if (tree[n].children > 0) return true;
+    if (!generate(n)) return false;
+    auto& pend = tree.pending(n);
+    while (!pend.empty()) {
+      if (domain_.realize(tree[n].state, pend.back())) return true;
+      pend.pop_back();
+    }
+    tree.release_pending(n);
+    tree[n].flags |= kFullyExpanded | kDeadEnd;
+    return false;
   }
   // Marks n exhausted and every ancestor (up to the root) whose children are all exhausted
   // (only in a configuration that tracks exhaustion).
@@ -301,7 +328,9 @@ public:
 // ---- Expansions.
 
 // One random untried action of the selected node (a uniform draw among its untried
-// successors). A new node N_stop no-progress transitions deep is terminal. With a horizon
+// successors; one that the domain refuses once completed is dropped and another drawn, so
+// the draw is uniform among the admitted ones; when every one left is refused, the node is
+// fully expanded: a dead end without children, else the iteration selects again). A new node N_stop no-progress transitions deep is terminal. With a horizon
 // (standard MCTS), a new node at the goal or SH ahead of the search root is terminal and
 // becomes it.horizon, and the node evaluated is always the last of the path (new or not);
 // otherwise only a new node is evaluated, and a dead end is marked exhausted.
@@ -320,14 +349,29 @@ public:
         core.mark_exhausted(n);
       } else {
         auto& pend = tree.pending(n);
-        const std::uint32_t j = core.rng_.below(static_cast<std::uint32_t>(pend.size()));
-        State s = pend[j];
-        core.domain_.realize(tree[n].state, s);
-        pend[j] = pend.back();
-        pend.pop_back();
+        State s;
+        bool admitted = false;
+        while (!admitted && !pend.empty()) {
+          const std::uint32_t j = core.rng_.below(static_cast<std::uint32_t>(pend.size()));
+          s = pend[j];
+          pend[j] = pend.back();
+          pend.pop_back();
+          admitted = core.domain_.realize(tree[n].state, s);
+        }
         if (pend.empty()) {
           tree.release_pending(n);
           tree[n].flags |= kFullyExpanded;
+        }
+        if (!admitted) {  // every untried action refused: n is fully expanded now
+          if (tree[n].children > 0) {
+            it.reselect = true;
+            return;
+          }
+          tree[n].flags |= kDeadEnd;
+          core.mark_exhausted(n);
+          if (horizon_) it.evaluate.push_back(it.path.back());
+          else it.evaluate = it.fresh;
+          return;
         }
         const std::uint32_t c = core.add_node(n, s);
         const D& dom = core.domain_;
@@ -363,7 +407,7 @@ public:
     const std::uint32_t x = it.path.back();
     core.domain_.successors(tree[x].state, core.scratch_);
     for (State& s : core.scratch_) {
-      core.domain_.realize(tree[x].state, s);
+      if (!core.domain_.realize(tree[x].state, s)) continue;  // refused (§7.5 for the hexapod)
       bool present = false;
       for (std::uint32_t c = tree[x].first_child; c != kNoNode && !present; c = tree[c].next_sibling)
         present = tree[c].state == s;
@@ -656,7 +700,7 @@ private:
           std::vector<SlideCandidate> out;
           for (std::uint32_t c = tree[root].first_child; c != kNoNode; c = tree[c].next_sibling) {
             children.push_back(c);
-            out.push_back({tree[c].value, !core.generate(c)});
+            out.push_back({tree[c].value, !core.has_action(c)});
           }
           return out;
         });

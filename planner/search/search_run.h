@@ -9,9 +9,12 @@
 // A Domain D provides:
 //   using State;
 //   void successors(const State&, std::vector<State>&) const;  // the action space, fixed order
-//   void realize(const State& parent, State& s) const;  // completes a listed successor before
+//   bool realize(const State& parent, State& s) const;  // completes a listed successor before
 //                                        // it enters the tree (a domain may list some
-//                                        // unfinished: the hexapod's landings; else a no-op)
+//                                        // unfinished: the hexapod's landings); false: the
+//                                        // completed action is not in the action space
+//                                        // (a constraint that needs the completion refuses
+//                                        // it: the hexapod's §7.5) and never enters the tree
 //   bool rollout_step(const State&, Rng&, State& next) const;  // the rollout policy; false: none
 //   double advance(const State&) const;  // m, progress along the start-goal direction
 //   double step(const State&) const;     // m, length of the transition that reached it

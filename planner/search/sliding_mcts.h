@@ -46,7 +46,7 @@ public:
     std::vector<RootChild> out;
     auto& tree = this->tree_;
     for (std::uint32_t c = tree[this->root_].first_child; c != kNoNode; c = tree[c].next_sibling)
-      out.push_back({tree[c].state, {tree[c].value, !this->generate(c)}, tree[c].visits});
+      out.push_back({tree[c].state, {tree[c].value, !this->has_action(c)}, tree[c].visits});
     return out;
   }
   double root_reach() const { return this->tree_[this->root_].reach; }

@@ -49,7 +49,7 @@ public:
     }
   }
   bool rollout_step(const State& s, Rng& rng, State& next) const { return random_successor(*this, s, rng, next); }
-  void realize(const State&, State&) const {}  // successors are listed complete
+  bool realize(const State&, State&) const { return true; }  // successors are listed complete
   double advance(const State& s) const { return s.pos; }
   double step(const State& s) const { return s.depth > 0 && s.alive ? 1.0 : 0.0; }
   double margin(const State& s) const { return s.alive ? 0.1 : 0.0; }
@@ -220,6 +220,135 @@ TEST(SearchCore, AllDeadEndsMakeTheRunStuck) {
   EXPECT_EQ(fast.stop().reason, StopReason::MasterBranchExhausted);
 }
 
+// Actions that the listing holds but the domain refuses once completed (realize false, as
+// the hexapod's §7.5 refuses a landing): they are not in the action space, so the search
+// must behave as if they were never listed.
+namespace {
+
+// The lock of kLength with a decoy beside each pair of actions: bit 31 set, alive, and 5 m
+// of progress, so a decoy that entered the tree would outscore the key. realize refuses
+// every decoy; the rollout policy draws among the admitted successors only (the hexapod's
+// random_step applies §7.5 itself).
+class DecoyLock : public LockDomain {
+public:
+  DecoyLock() : LockDomain(kLength, kKey) {}
+  static bool decoy(const State& s) { return (s.bits >> 31) != 0; }
+  void successors(const State& s, std::vector<State>& out) const {
+    LockDomain::successors(s, out);
+    if (out.empty()) return;
+    State d = out.front();
+    d.bits |= 1u << 31;
+    d.alive = true;
+    d.pos = s.pos + 5;
+    out.insert(out.begin() + 1, d);
+  }
+  bool realize(const State&, State& s) const { return !decoy(s); }
+  bool rollout_step(const State& s, Rng& rng, State& next) const {
+    std::vector<State> succ, admitted;
+    successors(s, succ);
+    for (State& c : succ)
+      if (realize(s, c)) admitted.push_back(c);
+    if (admitted.empty()) return false;
+    next = admitted[rng.below(static_cast<std::uint32_t>(admitted.size()))];
+    return true;
+  }
+};
+
+template <class Search>
+void expect_no_decoy(const Search& s) {
+  for (std::uint32_t i = 0; i < s.tree().size(); ++i) EXPECT_FALSE(DecoyLock::decoy(s.tree()[i].state)) << "node " << i;
+  for (const LockState& c : s.committed()) EXPECT_FALSE(DecoyLock::decoy(c));
+}
+
+// Runs s to its end: it opens the lock, and no decoy entered its tree or its plan.
+template <class Search>
+void expect_opens_the_lock_without_decoys(Search& s) {
+  run_to_end(s);
+  EXPECT_EQ(s.status(), SearchStatus::Goal);
+  EXPECT_EQ(plan_bits(s.committed()), kKey);
+  expect_no_decoy(s);
+}
+
+}  // namespace
+
+TEST(SearchCore, RefusedActionsNeverEnterTheTree) {
+  const DecoyLock lock;
+  FastMcts<DecoyLock> fast(lock, Params{}, 7, LockState{}, nullptr);
+  expect_opens_the_lock_without_decoys(fast);
+  // Fast-MCTS expands every admitted child at once: the root has its two, not three.
+  EXPECT_EQ(fast.tree()[0].children, 2);
+  Params p;
+  p.n_samp = 20;
+  p.n_sim_steps = 4;
+  SlidingMcts<DecoyLock> sliding(lock, p, 3, LockState{}, nullptr);
+  expect_opens_the_lock_without_decoys(sliding);
+  Params q;
+  q.sh = 2.0;
+  q.n_iter = 200;
+  StandardMcts<DecoyLock> standard(lock, q, 5, LockState{}, nullptr);
+  expect_opens_the_lock_without_decoys(standard);
+}
+
+TEST(SearchCore, AnIterationIsNeverSpentOnARefusedAction) {
+  // The root lists three actions: the live one, the decoy, the dead end. Iterations 1 and 2
+  // add the live and the dead child (a drawn decoy is dropped and another drawn). Iteration
+  // 3 finds at most the decoy left at the root: the root is then fully expanded and the
+  // iteration selects again, down to the live child (equal visits, higher value), whose
+  // first admitted action it adds. So one node per iteration: 2, 3, 4 nodes.
+  // The decoy is left for iteration 3 when it is the last of the root's three in the order
+  // drawn (1 in 3): over 12 seeds some are, and every seed gives one node per iteration.
+  const DecoyLock lock;
+  Params p;
+  p.n_samp = 100;
+  int decoy_left = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    SlidingMcts<DecoyLock> s(lock, p, seed, LockState{}, nullptr);
+    for (int i = 1; i <= 3; ++i) {
+      if (i == 3 && s.tree().has_pending(0)) ++decoy_left;
+      s.iterate();
+      EXPECT_EQ(s.tree().size(), static_cast<std::size_t>(1 + i)) << "after iteration " << i;
+    }
+    const auto& tree = s.tree();
+    EXPECT_EQ(tree[0].children, 2);
+    const std::uint32_t third = static_cast<std::uint32_t>(tree.size() - 1);
+    EXPECT_TRUE(tree[tree[third].parent].state.alive);
+    EXPECT_EQ(tree[tree[third].parent].state.depth, 1);
+    expect_no_decoy(s);
+  }
+  EXPECT_GT(decoy_left, 0);
+}
+
+TEST(SearchCore, ANodeWhoseActionsAreAllRefusedIsADeadEnd) {
+  // The wall of AllDeadEndsMakeTheRunStuck, built of refused actions: at depth 3 and deeper
+  // both actions are listed and both refused, so the domain is that wall and the runs stop
+  // where they stop there (the master branch at pos 3; the sliding root at pos 2, its
+  // children dead ends).
+  class RefusedWall : public LockDomain {
+  public:
+    RefusedWall() : LockDomain(8, 0) {}
+    bool realize(const State&, State& s) const { return s.depth <= 3; }
+    bool rollout_step(const State& s, Rng& rng, State& next) const {
+      if (s.depth >= 3) return false;
+      return random_successor(*this, s, rng, next);
+    }
+  };
+  const RefusedWall wall;
+  FastMcts<RefusedWall> fast(wall, Params{}, 1, LockState{}, nullptr);
+  run_to_end(fast);
+  EXPECT_EQ(fast.status(), SearchStatus::Stuck);
+  EXPECT_EQ(fast.committed().back().pos, 3);
+  EXPECT_EQ(fast.stop().reason, StopReason::MasterBranchExhausted);
+  Params p;
+  p.n_samp = 10;
+  SlidingMcts<RefusedWall> sliding(wall, p, 1, LockState{}, nullptr);
+  run_to_end(sliding);
+  EXPECT_EQ(sliding.status(), SearchStatus::Stuck);
+  EXPECT_EQ(sliding.committed().back().pos, 2);
+  EXPECT_EQ(sliding.stop().reason, StopReason::SlidingRootDeadEnds);
+  for (std::uint32_t i = 0; i < sliding.tree().size(); ++i) EXPECT_LE(sliding.tree()[i].state.depth, 3) << "node " << i;
+}
+
 // ---- A fork: the rules of the core, with answers derived by hand.
 //
 // From the start (pos 0, depth 0) two actions: "live" advances 1 m, "dead" stays at pos 0
@@ -250,7 +379,7 @@ public:
     if (s.depth == 0 && !treadmill_) out.push_back({s.pos, 1, true});
   }
   bool rollout_step(const State& s, Rng& rng, State& next) const { return random_successor(*this, s, rng, next); }
-  void realize(const State&, State&) const {}  // successors are listed complete
+  bool realize(const State&, State&) const { return true; }  // successors are listed complete
   double advance(const State& s) const { return s.pos; }
   double step(const State& s) const { return s.depth > 0 && !s.dead ? 1.0 : 0.0; }
   double margin(const State& s) const { return s.dead ? 0.1 : 0.1 + 0.01 * s.pos; }
