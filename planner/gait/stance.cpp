@@ -23,8 +23,10 @@ std::vector<Vec2> sector_grid(const Robot& robot, int leg, int n) {
   return out;
 }
 
-// The largest COG margin over every choice of one grid point per leg of `legs`.
-double best_margin(const std::vector<std::vector<Vec2>>& grids) {
+// The largest COG margin over every choice of one grid point per leg of `legs`, or the
+// first margin found that is >= enough (the caller needs only to know that one is: the
+// search stops there, so only an answer below `enough` is the maximum).
+double best_margin(const std::vector<std::vector<Vec2>>& grids, double enough) {
   const int m = static_cast<int>(grids.size());
   std::vector<std::size_t> pick(static_cast<std::size_t>(m), 0);
   double best = -std::numeric_limits<double>::infinity();
@@ -32,6 +34,7 @@ double best_margin(const std::vector<std::vector<Vec2>>& grids) {
   while (true) {
     for (int k = 0; k < m; ++k) pts[static_cast<std::size_t>(k)] = grids[static_cast<std::size_t>(k)][pick[static_cast<std::size_t>(k)]];
     best = std::max(best, hull_margin(pts.data(), m, Vec2::Zero()));
+    if (best >= enough) return best;
     int k = m - 1;
     for (; k >= 0; --k) {
       if (++pick[static_cast<std::size_t>(k)] < grids[static_cast<std::size_t>(k)].size()) break;
@@ -61,7 +64,7 @@ StanceCheck check_stance(const Robot& robot, LegMask working, double bm_min, int
     std::vector<std::vector<Vec2>> grids;
     for (int i = 0; i < kLegs; ++i)
       if (has_leg(working, i) && i != leg) grids.push_back(sector_grid(robot, i, g));
-    const double m = best_margin(grids);
+    const double m = best_margin(grids, bm_min);
     if (m < bm_min) {
       out.possible = false;
       out.leg = leg;

@@ -159,17 +159,16 @@ bool TransitionModel::every_leg_can_swing_uncached(const HexState& z) const {
         near_e[n_near++] = e;
       }
     }
-    scratch_reach_ids_.clear();
-    terrain_.query(workspace(j, z.body), scratch_reach_ids_);
-    for (FootholdId id : scratch_reach_ids_) {
-      const Vec2& f = terrain_.foothold(id);
-      bool beyond = true;
-      for (int k = 0; k < n_near && beyond; ++k) beyond = cross(near_e[k], f - near_a[k]) < 0;
-      if (!beyond) continue;
-      if (!z.foot_on(id, ground) && every_leg_liftable(z, j, id)) {
-        last_replaced_helper_ = j;
-        return true;
-      }
+    // Whether some such foothold exists: the answer does not depend on the order in which
+    // they are tried, so the walk stops at the first (in cell order, unsorted).
+    const bool helps = terrain_.any_in(workspace(j, z.body), [&](FootholdId id, const Vec2& f) {
+      for (int k = 0; k < n_near; ++k)
+        if (cross(near_e[k], f - near_a[k]) >= 0) return false;
+      return !z.foot_on(id, ground) && every_leg_liftable(z, j, id);
+    });
+    if (helps) {
+      last_replaced_helper_ = j;
+      return true;
     }
   }
   return false;

@@ -378,7 +378,6 @@ private:
   // land() reads, never what it returns (see footholds.cpp).
   mutable std::array<double, kLegs> window_km_{};
   mutable std::vector<FootholdId> scratch_ids_;
-  mutable std::vector<FootholdId> scratch_reach_ids_;  // every_leg_can_swing's
   mutable int last_unliftable_ = 0;  // every_leg_liftable's first leg to test (an order only)
   mutable int last_replaced_helper_ = 0;  // every_leg_can_swing's first leg to re-place (an order only)
   // every_leg_can_swing's memo, direct-mapped: a search meets the same stance again and
