@@ -112,7 +112,11 @@ TEST(HttpMemory, BigReadsGiveTheirMemoryBackWhenTheyEnd) {
     for (auto& c : clients) c.join();
   };
   // Warm up: the code paths, and the allocator's arenas of the threads that serve reads.
-  reads(2);
+  // As many reads as are measured: which of the pool's workers serve them depends on the
+  // machine's load, and a worker that serves its first big read during the measured reads
+  // keeps its arena's residue (a run under load with a warm-up of 2 reads per client
+  // ended 16.5 MiB above, 0.5 MiB over the bound).
+  reads(kReadsEach);
   ok = 0;
   const std::size_t before = rss_bytes();
   reads(kReadsEach);

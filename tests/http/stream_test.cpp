@@ -312,9 +312,16 @@ TEST(HttpStream, StreamCapAnswers503AtOnceAndFreesSlotsWhenClientsLeave) {
   SseReader refused(server.port(), "/api/runs/" + id + "/events");
   EXPECT_EQ(refused.status(), 503);
   EXPECT_NE(refused.body().find("too_many_streams"), std::string::npos) << refused.body();
-  // Every open stream still works: a step reaches all of them.
+  // Every open stream still works: a step reaches all of them, as its `progress` event or,
+  // for a stream whose writer first ran after the step (on a loaded machine it may), in the
+  // snapshot it starts with (a stream sends what follows its snapshot: one run under load
+  // waited 30 s for a `progress` event that its snapshot already held).
   ASSERT_EQ(post(server.port(), "/api/runs/" + id + "/step", {{"iterations", 2}}).status, 200);
-  for (auto& s : streams) s->events_until([](const json& e) { return is_type(e, "progress"); });
+  const auto saw_step = [](const json& e) {
+    return is_type(e, "progress") ||
+           (is_type(e, "snapshot") && e.value(json::json_pointer("/run/progress/iterations"), 0) == 2);
+  };
+  for (auto& s : streams) s->events_until(saw_step);
   for (int i = 0; i < 5; ++i) streams[static_cast<std::size_t>(i)]->hang_up();
   EXPECT_TRUE(wait_until([&] { return get(server.port(), "/api/health").json_body["streams"] == 23; }, 10s))
       << "streams end when their client goes away";
